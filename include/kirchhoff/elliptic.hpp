@@ -1,0 +1,232 @@
+#pragma once
+/// Jacobi elliptic functions and incomplete elliptic integrals for every scalar of scalar.hpp.
+///
+/// Conventions (DLMF ch. 19, 22; Boost.Math's sign of n):
+///   parameter m = k^2 in [0, 1] and complementary parameter m1 = 1 - m, both passed by the
+///   caller, because near the separatrix m1 is known to full relative precision only from root
+///   differences, never as 1 - m;
+///   F(phi|m) = int_0^phi dt / sqrt(1 - m sin^2 t),   E(phi|m) = int_0^phi sqrt(1 - m sin^2 t) dt,
+///   D(phi|m) = int_0^phi sin^2 t / sqrt(1 - m sin^2 t) dt = (F - E) / m,
+///   Pi(n; phi|m) = int_0^phi dt / ((1 - n sin^2 t) sqrt(1 - m sin^2 t)), n < 1.
+/// Any real amplitude: phi = j pi + phi_r, |phi_r| <= pi/2, and each integral adds 2 j times its
+/// complete value. Jacobi functions reduce u = 2 j K + r, |r| <= K, so am(u) = j pi + am(r) is
+/// continuous and increasing with the branch fixed exactly (no nearest-multiple guess).
+/// Algorithms: AGM/descending Landen for sn, cn, dn (Bulirsch 1965, one sin and one cos per call,
+/// the AGM sequence precomputed per modulus), Carlson's RF, RD, RJ for the integrals.
+/// m1 = 0 exactly (the separatrix k = 1) is exact: sn = tanh, cn = dn = sech, K infinite.
+
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "kirchhoff/detail/carlson.hpp"
+#include "kirchhoff/scalar.hpp"
+
+namespace kirchhoff {
+
+/// sn, cn, dn at one argument.
+template <class T>
+struct JacobiValues {
+  T sn, cn, dn;
+};
+
+/// Jacobi functions at u = 2 period K + r with |r| <= K: the values at r (cn >= 0 there) and the
+/// period index. sn(u) = (-1)^period sn(r), cn(u) = (-1)^period cn(r), dn(u) = dn(r),
+/// am(u) = period pi + atan2(sn(r), cn(r)).
+template <class T>
+struct ReducedJacobi {
+  long period = 0;
+  T r;
+  JacobiValues<T> at_r;
+  /// The values at u itself.
+  JacobiValues<T> at_u() const {
+    const T sign = (period % 2 == 0) ? T(1) : T(-1);
+    return {sign * at_r.sn, sign * at_r.cn, at_r.dn};
+  }
+};
+
+/// An elliptic modulus with what every evaluation at it shares: K, the AGM sequence of sn, and
+/// the complete D(m) = (K - E)/m.
+template <class T>
+class EllipticModulus {
+ public:
+  /// m, m1 >= 0 with m + m1 = 1 to rounding; throws std::domain_error otherwise.
+  EllipticModulus(const T& m, const T& m1) : m_(m), m1_(m1) {
+    using std::abs;
+    using std::sqrt;
+    if (!(m >= 0) || !(m1 >= 0) || !is_finite(m) || !is_finite(m1) ||
+        abs(m + m1 - 1) > 64 * ScalarTraits<T>::epsilon())
+      throw std::domain_error("EllipticModulus: need m, m1 >= 0 and m + m1 = 1");
+    if (m1_ == 0) return;  // separatrix: K infinite, no AGM
+    kprime_ = sqrt(m1_);
+    // AGM(1, k'): a_i and sqrt(b_i) of Bulirsch's sncndn; stops when |a - b| <= sqrt(eps) a,
+    // after which one more arithmetic mean is exact to eps (quadratic convergence).
+    const T tol = sqrt(ScalarTraits<T>::epsilon());
+    T a(1), mc = m1_;
+    for (int i = 0; i < 64; ++i) {
+      agm_a_.push_back(a);
+      mc = sqrt(mc);
+      agm_b_.push_back(mc);
+      const T c = (a + mc) / 2;
+      if (abs(a - mc) <= tol * a) {
+        agm_ = c;
+        break;
+      }
+      mc *= a;
+      a = c;
+    }
+    K_ = ScalarTraits<T>::pi() / (2 * agm_);
+    D_ = detail::carlson_rd<T>(T(0), m1_, T(1)) / 3;
+  }
+
+  const T& m() const { return m_; }
+  const T& m1() const { return m1_; }
+  /// False at the separatrix m1 = 0, where K is infinite and nothing is periodic.
+  bool periodic() const { return m1_ != 0; }
+  /// K(m); only when periodic().
+  const T& K() const { return K_; }
+  /// sqrt(m1); only when periodic().
+  const T& kprime() const { return kprime_; }
+  /// Complete D(m) = (K - E)/m; only when periodic().
+  const T& D() const { return D_; }
+
+  /// sn, cn, dn at u, reduced to |r| <= K.
+  ReducedJacobi<T> reduce(const T& u) const {
+    ReducedJacobi<T> out;
+    if (!periodic()) {
+      out.period = 0;
+      out.r = u;
+      out.at_r = separatrix(u);
+      return out;
+    }
+    const double turns = to_double(u / (2 * K_));
+    out.period = std::lround(turns);
+    out.r = u - 2 * T(static_cast<double>(out.period)) * K_;
+    out.at_r = sncndn_near(out.r);
+    return out;
+  }
+
+  JacobiValues<T> sncndn(const T& u) const { return reduce(u).at_u(); }
+
+  /// am(u|m), continuous and increasing in u.
+  T am(const T& u) const {
+    using std::atan2;
+    const ReducedJacobi<T> j = reduce(u);
+    return T(static_cast<double>(j.period)) * ScalarTraits<T>::pi() + atan2(j.at_r.sn, j.at_r.cn);
+  }
+
+ private:
+  static JacobiValues<T> separatrix(const T& u) {
+    using std::cosh;
+    using std::tanh;
+    const T sech = 1 / cosh(u);
+    return {tanh(u), sech, sech};
+  }
+
+  /// Bulirsch's sncndn for |u| <= K: descending Landen back-recursion on cot(agm u).
+  JacobiValues<T> sncndn_near(const T& u) const {
+    using std::cos;
+    using std::sin;
+    using std::sqrt;
+    const T v = u * agm_;
+    T sn = sin(v), cn = cos(v), dn(1);
+    if (sn == 0) return {sn, cn, dn};
+    T a = cn / sn;
+    T c = agm_ * a;
+    for (std::size_t i = agm_a_.size(); i-- > 0;) {
+      const T b = agm_a_[i];
+      a *= c;
+      c *= dn;
+      dn = (agm_b_[i] + a) / (b + a);
+      a = c / b;
+    }
+    const T s = 1 / sqrt(c * c + 1);
+    sn = (sn >= 0) ? s : T(-s);
+    cn = c * sn;
+    return {sn, cn, dn};
+  }
+
+  T m_, m1_;
+  T kprime_{0}, K_{0}, D_{0}, agm_{1};
+  std::vector<T> agm_a_, agm_b_;
+};
+
+/// Amplitude reduction phi = j pi + phi_r with |phi_r| <= pi/2, and the Carlson arguments there.
+template <class T>
+struct ReducedAmplitude {
+  long period;
+  T sin_r, cos_r;  ///< sin and cos of phi_r; cos_r >= 0
+};
+
+template <class T>
+ReducedAmplitude<T> reduce_amplitude(const T& phi) {
+  using std::cos;
+  using std::sin;
+  const T pi = ScalarTraits<T>::pi();
+  const long j = std::lround(to_double(phi / pi));
+  const T r = phi - T(static_cast<double>(j)) * pi;
+  return {j, sin(r), cos(r)};
+}
+
+/// F(phi|m) with m1 = 1 - m given.
+template <class T>
+T ellint_F(const T& phi, const T& m, const T& m1) {
+  const ReducedAmplitude<T> a = reduce_amplitude(phi);
+  const T s = a.sin_r, c = a.cos_r;
+  T value = s * detail::carlson_rf<T>(c * c, m1 + m * c * c, T(1));
+  if (a.period != 0) {
+    if (m1 == 0) throw std::domain_error("ellint_F: |phi| > pi/2 at m = 1 diverges");
+    value += 2 * T(static_cast<double>(a.period)) * detail::carlson_rf<T>(T(0), m1, T(1));
+  }
+  return value;
+}
+
+/// D(phi|m) = (F - E)/m, finite as m -> 0.
+template <class T>
+T ellint_D(const T& phi, const T& m, const T& m1) {
+  const ReducedAmplitude<T> a = reduce_amplitude(phi);
+  const T s = a.sin_r, c = a.cos_r;
+  T value = s * s * s * detail::carlson_rd<T>(c * c, m1 + m * c * c, T(1)) / 3;
+  if (a.period != 0) {
+    if (m1 == 0) throw std::domain_error("ellint_D: |phi| > pi/2 at m = 1 diverges");
+    value += 2 * T(static_cast<double>(a.period)) * detail::carlson_rd<T>(T(0), m1, T(1)) / 3;
+  }
+  return value;
+}
+
+/// E(phi|m) = F - m D.
+template <class T>
+T ellint_E(const T& phi, const T& m, const T& m1) {
+  const ReducedAmplitude<T> a = reduce_amplitude(phi);
+  const T s = a.sin_r, c = a.cos_r;
+  const T d2 = m1 + m * c * c;
+  const auto v = detail::carlson_rf_rj<T, 1>(c * c, d2, T(1), {T(1)});
+  T value = s * v.rf - m * s * s * s * v.rj[0] / 3;
+  if (a.period != 0) {
+    // Complete E = RF(0, m1, 1) - m RD(0, m1, 1)/3; finite at m1 = 0 (E(1) = 1).
+    const auto w = detail::carlson_rf_rj<T, 1>(T(0), m1, T(1), {T(1)});
+    value += 2 * T(static_cast<double>(a.period)) * (m1 == 0 ? T(1) : T(w.rf - m * w.rj[0] / 3));
+  }
+  return value;
+}
+
+/// Pi(n; phi|m) for n < 1 (Boost's sign: the integrand has 1 - n sin^2).
+template <class T>
+T ellint_Pi(const T& n, const T& phi, const T& m, const T& m1) {
+  if (!(n < 1)) throw std::domain_error("ellint_Pi: need n < 1 (n >= 1 is a principal value)");
+  const ReducedAmplitude<T> a = reduce_amplitude(phi);
+  const T s = a.sin_r, c = a.cos_r;
+  const T d2 = m1 + m * c * c;
+  const T p = (1 - n) + n * c * c;  // 1 - n sin^2, a sum of non-negative terms for 0 <= n < 1
+  const auto v = detail::carlson_rf_rj<T, 1>(c * c, d2, T(1), {p});
+  T value = s * v.rf + n * s * s * s * v.rj[0] / 3;
+  if (a.period != 0) {
+    if (m1 == 0) throw std::domain_error("ellint_Pi: |phi| > pi/2 at m = 1 diverges");
+    const auto w = detail::carlson_rf_rj<T, 1>(T(0), m1, T(1), {T(1 - n)});
+    value += 2 * T(static_cast<double>(a.period)) * (w.rf + n * w.rj[0] / 3);
+  }
+  return value;
+}
+
+}  // namespace kirchhoff

@@ -1,0 +1,21 @@
+#pragma once
+/// Errors the library raises. Bad input is an `InvalidInput` that names the offending field, so
+/// that the program can print a one-line message and exit with status 2.
+
+#include <stdexcept>
+#include <string>
+
+namespace kirchhoff {
+
+class InvalidInput : public std::invalid_argument {
+ public:
+  /// `field`: dotted path of the offending input ("rod.length", "integrals.F", "left.d1").
+  InvalidInput(std::string field, const std::string& what)
+      : std::invalid_argument(field + ": " + what), field_(std::move(field)) {}
+  const std::string& field() const { return field_; }
+
+ private:
+  std::string field_;
+};
+
+}  // namespace kirchhoff

@@ -1,0 +1,112 @@
+#pragma once
+/// Scalar types the library runs in, and the traits its algorithms take tolerances from.
+///
+/// Every algorithm is a template on the scalar T and works for
+///   double, long double, Binary128, Mpfr (run-time precision) and ceres::Jet<double, N>.
+/// Tolerances come from `ScalarTraits<T>` static functions (never constexpr members), so that an
+/// MPFR number set to any precision at run time gets tolerances of that precision.
+/// Call math unqualified after `using std::sqrt;` so that argument-dependent lookup finds the
+/// overloads of Boost.Multiprecision and Ceres.
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <type_traits>
+
+#include <Eigen/Core>
+#include <boost/math/constants/constants.hpp>
+#include <boost/multiprecision/float128.hpp>
+#include <boost/multiprecision/mpfr.hpp>
+#include <ceres/jet.h>
+
+namespace kirchhoff {
+
+/// IEEE binary128 (113-bit significand), through libquadmath.
+using Binary128 = boost::multiprecision::float128;
+/// MPFR at a run-time precision, without expression templates (so `auto` is safe).
+using Mpfr = boost::multiprecision::number<boost::multiprecision::mpfr_float_backend<0>,
+                                           boost::multiprecision::et_off>;
+
+template <class T>
+using Vec3 = Eigen::Matrix<T, 3, 1>;
+template <class T>
+using Mat3 = Eigen::Matrix<T, 3, 3>;
+
+template <class T>
+struct IsJet : std::false_type {};
+template <class T, int N>
+struct IsJet<ceres::Jet<T, N>> : std::true_type {};
+
+/// Traits of a scalar type: machine epsilon at the current precision, pi, and the conversion
+/// of the leading (value) part to double. For ceres::Jet the value part is `.a`.
+template <class T>
+struct ScalarTraits {
+  static T epsilon() { return std::numeric_limits<T>::epsilon(); }
+  static T pi() { return boost::math::constants::pi<T>(); }
+  static double to_double(const T& x) { return static_cast<double>(x); }
+  /// Significand bits at the current precision.
+  static int bits() { return std::numeric_limits<T>::digits; }
+};
+
+template <>
+struct ScalarTraits<Mpfr> {
+  static Mpfr epsilon() { return std::numeric_limits<Mpfr>::epsilon(); }
+  static Mpfr pi() { return boost::math::constants::pi<Mpfr>(); }
+  static double to_double(const Mpfr& x) { return x.convert_to<double>(); }
+  static int bits() { return static_cast<int>(mpfr_get_default_prec()); }
+};
+
+template <>
+struct ScalarTraits<Binary128> {
+  static Binary128 epsilon() { return std::numeric_limits<Binary128>::epsilon(); }
+  static Binary128 pi() { return boost::math::constants::pi<Binary128>(); }
+  static double to_double(const Binary128& x) { return x.convert_to<double>(); }
+  static int bits() { return 113; }
+};
+
+template <int N>
+struct ScalarTraits<ceres::Jet<double, N>> {
+  using Jet = ceres::Jet<double, N>;
+  static Jet epsilon() { return Jet(std::numeric_limits<double>::epsilon()); }
+  static Jet pi() { return Jet(boost::math::constants::pi<double>()); }
+  static double to_double(const Jet& x) { return x.a; }
+  static int bits() { return 53; }
+};
+
+/// Value part as double: the number itself for plain types, `.a` for a Jet.
+template <class T>
+double to_double(const T& x) {
+  return ScalarTraits<T>::to_double(x);
+}
+
+/// True when the value part is finite (Jets: the value part only).
+template <class T>
+bool is_finite(const T& x) {
+  return std::isfinite(to_double(x)) ;
+}
+
+/// Sets the working precision of Mpfr (default for new numbers) for the life of this object.
+/// Boost 1.74 keeps the default precision in one process-wide static: set it before threads start.
+class MpfrPrecisionGuard {
+ public:
+  explicit MpfrPrecisionGuard(int bits) : saved_digits10_(Mpfr::default_precision()) {
+    Mpfr::default_precision(digits10_for_bits(bits));
+    mpfr_set_default_prec(static_cast<mpfr_prec_t>(bits));
+  }
+  ~MpfrPrecisionGuard() { Mpfr::default_precision(saved_digits10_); }
+  MpfrPrecisionGuard(const MpfrPrecisionGuard&) = delete;
+  MpfrPrecisionGuard& operator=(const MpfrPrecisionGuard&) = delete;
+
+  /// Boost stores precision in decimal digits; this is the smallest digits10 whose bit count
+  /// (Boost's conversion) is at least `bits`.
+  static unsigned digits10_for_bits(int bits) {
+    unsigned d = 1;
+    while (boost::multiprecision::detail::digits10_2_2(d) < static_cast<unsigned>(bits)) ++d;
+    return d;
+  }
+
+ private:
+  unsigned saved_digits10_;
+};
+
+}  // namespace kirchhoff

@@ -1,0 +1,29 @@
+# The library: templated headers plus compiled parts (explicit instantiations, GSL/Ceres glue).
+add_library(kirchhoff_lib
+  instantiations.cpp
+)
+add_library(kirchhoff::kirchhoff ALIAS kirchhoff_lib)
+set_target_properties(kirchhoff_lib PROPERTIES OUTPUT_NAME kirchhoff EXPORT_NAME kirchhoff
+                      POSITION_INDEPENDENT_CODE ON)
+target_include_directories(kirchhoff_lib PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(kirchhoff_lib PUBLIC cxx_std_20)
+target_link_libraries(kirchhoff_lib PUBLIC
+  Eigen3::Eigen Boost::headers Ceres::ceres GSL::gsl PkgConfig::MPFR ${GMP_LIBRARY} ${QUADMATH_LIBRARY})
+target_compile_options(kirchhoff_lib PRIVATE ${KIRCHHOFF_WARNINGS})
+install(TARGETS kirchhoff_lib EXPORT kirchhoffTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+
+if(KIRCHHOFF_BUILD_CLI)
+  find_package(nlohmann_json 3 REQUIRED)
+  find_package(CLI11 REQUIRED)
+  add_executable(kirchhoff_cli
+    cli/main.cpp
+  )
+  set_target_properties(kirchhoff_cli PROPERTIES OUTPUT_NAME kirchhoff
+                        RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+  target_link_libraries(kirchhoff_cli PRIVATE kirchhoff::kirchhoff nlohmann_json::nlohmann_json CLI11::CLI11)
+  target_compile_options(kirchhoff_cli PRIVATE ${KIRCHHOFF_WARNINGS})
+  install(TARGETS kirchhoff_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()

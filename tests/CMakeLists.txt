@@ -1,0 +1,25 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Test oracle: Arb (rigorous balls) for elliptic integrals and functions.
+find_library(ARB_LIBRARY NAMES flint-arb arb REQUIRED)
+find_library(FLINT_LIBRARY flint REQUIRED)
+
+add_library(kirchhoff_test_support STATIC
+  support/test_support.cpp
+)
+target_include_directories(kirchhoff_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} /usr/include/flint)
+target_link_libraries(kirchhoff_test_support PUBLIC kirchhoff::kirchhoff GTest::gtest ${ARB_LIBRARY} ${FLINT_LIBRARY})
+target_compile_options(kirchhoff_test_support PRIVATE ${KIRCHHOFF_WARNINGS})
+
+# kirchhoff_add_test(NAME LABEL label SOURCES a.cpp ...): one GoogleTest binary, its tests
+# discovered and labelled (unit, slow, mpfr) so that `ctest -L unit` runs the quick ones.
+function(kirchhoff_add_test name)
+  cmake_parse_arguments(ARG "" "LABEL" "SOURCES" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE kirchhoff_test_support GTest::gtest_main)
+  target_compile_options(${name} PRIVATE ${KIRCHHOFF_WARNINGS})
+  gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+kirchhoff_add_test(test_scalar LABEL unit SOURCES test_scalar.cpp)

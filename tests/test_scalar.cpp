@@ -1,0 +1,27 @@
+#include <gtest/gtest.h>
+
+#include "kirchhoff/scalar.hpp"
+
+namespace kirchhoff {
+namespace {
+
+TEST(ScalarTraits, MpfrPrecisionGuardSetsAndRestoresPrecision) {
+  const unsigned before = Mpfr::default_precision();
+  {
+    MpfrPrecisionGuard guard(256);
+    EXPECT_GE(ScalarTraits<Mpfr>::bits(), 256);
+    const Mpfr eps = ScalarTraits<Mpfr>::epsilon();
+    EXPECT_LT(eps, Mpfr("1e-76"));
+    EXPECT_GT(eps, Mpfr("1e-79"));
+  }
+  EXPECT_EQ(Mpfr::default_precision(), before);
+}
+
+TEST(ScalarTraits, JetValuePart) {
+  ceres::Jet<double, 2> x(1.5, 0);
+  EXPECT_EQ(to_double(x), 1.5);
+  EXPECT_EQ(to_double(ScalarTraits<ceres::Jet<double, 2>>::epsilon()), std::numeric_limits<double>::epsilon());
+}
+
+}  // namespace
+}  // namespace kirchhoff
