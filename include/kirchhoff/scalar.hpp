@@ -53,7 +53,10 @@ struct ScalarTraits<Mpfr> {
   static Mpfr epsilon() { return std::numeric_limits<Mpfr>::epsilon(); }
   static Mpfr pi() { return boost::math::constants::pi<Mpfr>(); }
   static double to_double(const Mpfr& x) { return x.convert_to<double>(); }
-  static int bits() { return static_cast<int>(mpfr_get_default_prec()); }
+  /// Boost sets the precision of new numbers from decimal digits: this is the bit count it gives.
+  static int bits() {
+    return static_cast<int>(boost::multiprecision::detail::digits10_2_2(Mpfr::default_precision()));
+  }
 };
 
 template <>
@@ -91,7 +94,6 @@ class MpfrPrecisionGuard {
  public:
   explicit MpfrPrecisionGuard(int bits) : saved_digits10_(Mpfr::default_precision()) {
     Mpfr::default_precision(digits10_for_bits(bits));
-    mpfr_set_default_prec(static_cast<mpfr_prec_t>(bits));
   }
   ~MpfrPrecisionGuard() { Mpfr::default_precision(saved_digits10_); }
   MpfrPrecisionGuard(const MpfrPrecisionGuard&) = delete;
