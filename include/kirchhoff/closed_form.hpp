@@ -9,8 +9,11 @@
 ///
 /// Every state is O(1) work at any s (no integration from 0): one sn/cn/dn and one Carlson loop.
 
+#include <algorithm>
+#include <array>
 #include <vector>
 
+#include "kirchhoff/detail/quadrature.hpp"
 #include "kirchhoff/elliptic.hpp"
 #include "kirchhoff/errors.hpp"
 #include "kirchhoff/scalar.hpp"
@@ -40,21 +43,19 @@ struct RodState {
   Vec3<T> R;           ///< centreline position, R(0) = 0
 };
 
-/// The roots of 2F(h - z)(1 - z^2) - (Mz - M3 z)^2 and the quantities derived from them, kept as
-/// differences so that nothing is formed by cancellation. z3 is infinite when F = 0; the finite
-/// products F (z3 - .) are kept instead.
+/// The roots z1 <= z2 <= z3 of 2F(h - z)(1 - z^2) - (Mz - M3 z)^2 and what is derived from them,
+/// kept as differences so that nothing is formed by cancellation (CLOSED_FORM_NOTES.md 1, 2).
+/// z3 is infinite when F = 0, so only the finite products F (z3 - .) are kept.
 template <class T>
 struct CubicRoots {
-  T z1, z2;            ///< -1 <= z1 <= z0 <= z2 <= 1
-  T z2_minus_z1;       ///< z2 - z1
-  T one_minus_z2;      ///< 1 - z2
-  T one_plus_z1;       ///< 1 + z1
-  T one_minus_z1;      ///< 1 - z1
-  T one_plus_z2;       ///< 1 + z2
-  T F_z3_minus_z1;     ///< F (z3 - z1) = 2 lambda^2
-  T F_z3_minus_z2;     ///< F (z3 - z2)
-  T F_z3_minus_one;    ///< F (z3 - 1) >= 0
-  T F_z3_plus_one;     ///< F (z3 + 1)
+  T z1, z2;          ///< -1 <= z1 <= z0 <= z2 <= 1
+  T z2_minus_z1;     ///< z2 - z1 >= 0
+  T one_minus_z1, one_plus_z1, one_minus_z2, one_plus_z2;  ///< 1 -+ z1, 1 -+ z2, all >= 0
+  T F_z3_minus_z1;   ///< F (z3 - z1) = 2 lambda^2
+  T F_z3_minus_z2;   ///< F (z3 - z2) >= 0
+  T F_z3_minus_one;  ///< F (z3 - 1) >= 0
+  T F_z3_plus_one;   ///< F (z3 + 1)
+  T m, m1;           ///< parameter (z2 - z1)/(z3 - z1) and 1 - m from root differences
 };
 
 template <class T>
@@ -83,12 +84,457 @@ class ClosedFormRod {
   const T& lambda() const { return lambda_; }
   const T& u0() const { return u0_; }
   const EllipticModulus<T>& modulus() const { return modulus_; }
+  /// True when the rod is straight and unstressed (F = 0, M = 0): z, alpha, gamma constant.
+  bool straight() const { return lambda_ == 0; }
 
  private:
+  /// What state(s) needs of u = lambda s + u0: Jacobi values at u, and the parts of the
+  /// incomplete integrals that depend on u (D(am u), (Pi(n; am u) - u)/n for n1 and n2 or N).
+  struct Phase {
+    JacobiValues<T> at_u;
+    T D, pix1, pix2;
+  };
+  Phase phase(const T& u) const;
+  /// z, sqrt(1 - z), sqrt(1 + z) with the sign continued through z = +-1 where the pole there is
+  /// removable (A = 0 at z2 = 1, B = 0 at z1 = -1), so that beta passes through 0 or pi smoothly.
+  struct Height {
+    T z, sqrt_one_minus_z, sqrt_one_plus_z;
+  };
+  Height height(const JacobiValues<T>& j) const;
+  RodState<T> frame_state(const T& s, const T& alpha, const Height& h, const T& gamma,
+                          const JacobiValues<T>& j) const;
+  T alpha_rate(const Height& h) const;
+  T gamma_rate(const Height& h) const;
+  Height height_at(const T& sigma) const;
+  std::vector<T> quadrature_breaks(const T& s) const;
+  template <class Integrand>
+  T integrate_piecewise(const Integrand& f, const T& s) const;
+
   RodParameters<T> p_;
   CubicRoots<T> roots_;
   T H_, lambda_, u0_;
+  T A_, B_;                  ///< (Mz - M3)/2, (Mz + M3)/2; A = 0 when z2 = 1, B = 0 when z1 = -1
+  bool signed_at_top_ = false, signed_at_bottom_ = false;  ///< removable poles reached
+  bool n_form_ = false;      ///< I2 through Pi(N; am(u - K)) (no cancellation as z1 -> -1)
+  T n1_, n2_, N_;            ///< characteristics of Pi for I1, I2 (n2 form) or I2 (N form)
+  T one_minus_n1_, one_minus_n2_, one_minus_N_;
+  T cpl_pix1_, cpl_pix2_;    ///< complete (Pi(n) - K)/n = RJ(0, m1, 1, 1 - n)/3
+  Phase phase0_;             ///< phase at u0
+  Vec3<T> M0_, d30_;         ///< M(0) and d3(0) in XYZ (the position formulas use them)
   EllipticModulus<T> modulus_;
 };
+
+namespace detail {
+
+/// The root of Q(w) = ((c3 w + c2) w + c1) w + c0 in [lo, hi] where Q changes sign, by Newton's
+/// method from w = 0 safeguarded by bisection; one last Newton step carries Jet derivatives.
+template <class T>
+T bracketed_cubic_root(const std::array<T, 4>& c, T lo, T hi) {
+  using std::abs;
+  const auto q = [&](const T& w) { return ((c[3] * w + c[2]) * w + c[1]) * w + c[0]; };
+  const auto dq = [&](const T& w) { return (3 * c[3] * w + 2 * c[2]) * w + c[1]; };
+  const T eps = ScalarTraits<T>::epsilon();
+  const bool rising = q(lo) <= 0;  // Q(lo) <= 0 <= Q(hi), or the reverse
+  T w(0);
+  for (int it = 0; it < 400; ++it) {
+    const T f = q(w);
+    if (f == 0) return w;
+    if ((f < 0) == rising) lo = w; else hi = w;
+    const T d = dq(w);
+    T next = (d != 0) ? T(w - f / d) : T((lo + hi) / 2);
+    if (!(next > lo && next < hi)) next = (lo + hi) / 2;
+    const T step = abs(next - w);
+    w = next;
+    if (step <= 2 * eps * abs(w) || hi - lo <= 2 * eps * (abs(lo) + abs(hi))) break;
+  }
+  const T d = dq(w);
+  if (d != 0) w -= q(w) / d;
+  return w;
+}
+
+}  // namespace detail
+
+template <class T>
+ClosedFormRod<T>::ClosedFormRod(const RodParameters<T>& parameters)
+    : p_(parameters), modulus_(T(0), T(1)) {
+  using std::abs;
+  using std::sqrt;
+  const auto require = [](bool ok, const char* field, const char* what) {
+    if (!ok) throw InvalidInput(field, what);
+  };
+  require(is_finite(p_.twist_ratio) && p_.twist_ratio > 0, "twist_ratio", "must be finite and > 0");
+  require(is_finite(p_.F) && p_.F >= 0, "F", "must be finite and >= 0");
+  require(is_finite(p_.Mz), "Mz", "must be finite");
+  require(is_finite(p_.M3), "M3", "must be finite");
+  require(is_finite(p_.P), "P", "must be finite");
+  require(is_finite(p_.z0) && p_.z0 >= -1 && p_.z0 <= 1, "z0", "must be in [-1, 1]");
+  require(is_finite(p_.alpha0), "alpha0", "must be finite");
+  require(is_finite(p_.gamma0), "gamma0", "must be finite");
+
+  const T &F = p_.F, &Mz = p_.Mz, &M3 = p_.M3, &P = p_.P, &z0 = p_.z0, &b = p_.twist_ratio;
+  A_ = (Mz - M3) / 2;
+  B_ = (Mz + M3) / 2;
+  const T one_minus_z0 = 1 - z0, one_plus_z0 = 1 + z0;
+  const T sin2_beta0 = one_minus_z0 * one_plus_z0;
+  const T q0 = Mz - M3 * z0;
+  // alpha'(0) = q0 / sin^2(beta0); at z0 = +-1 only the removable part is left.
+  T alpha_rate0;
+  if (sin2_beta0 > 0) {
+    alpha_rate0 = q0 / sin2_beta0;
+  } else {
+    const bool top = z0 > 0;
+    require((top ? A_ : B_) == 0, "Mz",
+            "must equal M3 (z0 = 1) or -M3 (z0 = -1): d3 is along Z, so M . e_Z = M . d3");
+    alpha_rate0 = top ? T(B_ / 2) : T(A_ / 2);
+  }
+  const T E0 = (P * P + q0 * alpha_rate0) / 2;  // F (h - z0), the "kinetic" part of H
+  H_ = E0 + M3 * M3 / (2 * b) + F * z0;
+
+  // Q(w) = P(z0 + w) = 2F w^3 + c2 w^2 + c1 w + c0, with Q(0) = P^2 sin^2(beta0) exactly.
+  const std::array<T, 4> c{P * P * sin2_beta0, -4 * E0 * z0 - 2 * F * sin2_beta0 + 2 * q0 * M3,
+                           -2 * E0 + 4 * F * z0 - M3 * M3, 2 * F};
+  CubicRoots<T>& r = roots_;
+  if (c[2] == 0 && c[3] == 0) {  // F = 0 and M = 0: the straight, unstressed rod
+    lambda_ = 0;
+    u0_ = 0;
+    r.z1 = r.z2 = z0;
+    r.z2_minus_z1 = 0;
+    r.one_minus_z1 = r.one_minus_z2 = one_minus_z0;
+    r.one_plus_z1 = r.one_plus_z2 = one_plus_z0;
+    r.F_z3_minus_z1 = r.F_z3_minus_z2 = r.F_z3_minus_one = r.F_z3_plus_one = T(0);
+    r.m = 0;
+    r.m1 = 1;
+    d30_ = Vec3<T>(sqrt(sin2_beta0), T(0), z0);
+    M0_ = Vec3<T>::Zero();
+    return;
+  }
+  // The root next to z0 first (bracketed, Q(-1 - z0) = -4B^2 <= 0, Q(1 - z0) = -4A^2 <= 0),
+  // then the deflated quadratic 2F w^2 + e1 w + e0 by the cancellation-free formula.
+  const bool near_is_lower = c[1] > 0;
+  const T w_near = near_is_lower ? detail::bracketed_cubic_root<T>(c, -one_plus_z0, T(0))
+                                 : detail::bracketed_cubic_root<T>(c, T(0), one_minus_z0);
+  const T e1 = c[2] + c[3] * w_near, e0 = c[1] + e1 * w_near;
+  T disc = e1 * e1 - 4 * c[3] * e0;
+  if (disc < 0) disc = 0;
+  const T sq = sqrt(disc);
+  const T qq = (e1 > 0) ? T(-(e1 + sq) / 2) : T((sq - e1) / 2);
+  T w_other, F_w3;
+  if (e1 > 0) {
+    w_other = qq / c[3];
+    F_w3 = F * e0 / qq;
+  } else {
+    w_other = (qq != 0) ? T(e0 / qq) : T(0);
+    F_w3 = qq / 2;
+  }
+  const T F_w3_minus_other = sq / 2;
+  T w1, w2;
+  if (near_is_lower) {
+    w1 = w_near;
+    w2 = w_other < 0 ? T(0) : (w_other > one_minus_z0 ? one_minus_z0 : w_other);
+  } else {
+    w2 = w_near;
+    w1 = w_other > 0 ? T(0) : (w_other < -one_plus_z0 ? T(-one_plus_z0) : w_other);
+  }
+  r.z1 = z0 + w1;
+  r.z2 = z0 + w2;
+  r.z2_minus_z1 = w2 - w1;
+  r.one_minus_z1 = one_minus_z0 - w1;
+  r.one_plus_z2 = one_plus_z0 + w2;
+  if (near_is_lower) {
+    r.F_z3_minus_z2 = F_w3_minus_other;
+    r.F_z3_minus_z1 = F_w3_minus_other + F * r.z2_minus_z1;
+  } else {
+    r.F_z3_minus_z1 = F_w3_minus_other;
+    r.F_z3_minus_z2 = F_w3_minus_other - F * r.z2_minus_z1;
+    if (r.F_z3_minus_z2 < 0) r.F_z3_minus_z2 = 0;
+  }
+  r.F_z3_plus_one = F_w3 + F * one_plus_z0;
+  // 1 - z2 and z3 - 1: the smaller of the two from (1 - z2) F (z3 - 1) = 2 A^2 / (1 - z1).
+  {
+    const T direct_top = one_minus_z0 - w2, direct_F_z3 = F_w3 - F * one_minus_z0;
+    const T product = 2 * A_ * A_ / r.one_minus_z1;
+    if (F * direct_top <= direct_F_z3 && direct_F_z3 > 0) {
+      r.F_z3_minus_one = direct_F_z3;
+      r.one_minus_z2 = product / direct_F_z3;
+    } else {
+      r.one_minus_z2 = direct_top > 0 ? direct_top : T(0);
+      r.F_z3_minus_one = direct_top > 0 ? T(product / direct_top) : direct_F_z3;
+    }
+  }
+  // 1 + z1 from (1 + z1)(1 + z2) F (z3 + 1) = 2 B^2 when the direct difference cancels.
+  {
+    const T direct = one_plus_z0 + w1;
+    const T denom = r.one_plus_z2 * r.F_z3_plus_one;
+    r.one_plus_z1 = (direct < T(0.5) && denom > 0) ? T(2 * B_ * B_ / denom) : direct;
+    if (r.one_plus_z1 < 0) r.one_plus_z1 = 0;
+  }
+  r.m = F * r.z2_minus_z1 / r.F_z3_minus_z1;
+  r.m1 = r.F_z3_minus_z2 / r.F_z3_minus_z1;
+  lambda_ = sqrt(r.F_z3_minus_z1 / 2);
+  modulus_ = EllipticModulus<T>(r.m, r.m1);
+
+  // Removable poles: z2 = 1 with A = 0 (or z1 = -1 with B = 0) is reached and passed through.
+  signed_at_top_ = (A_ == 0 && r.one_minus_z2 == 0);
+  signed_at_bottom_ = (B_ == 0 && r.one_plus_z1 == 0);
+  if (r.one_minus_z2 == 0) A_ = 0;  // consistent to rounding: 4A^2 = 2F(1-z1)(1-z2)(z3-1)
+  if (r.one_plus_z1 == 0) B_ = 0;
+
+  // Phase: sn^2(u0) = (z0 - z1)/(z2 - z1); u0 > 0 when z'(0) = -sin(beta0) P > 0. At P = 0, z0 is
+  // a root itself: u0 = 0 (z0 = z1) or K (z0 = z2) exactly, with no rounding choosing.
+  if (r.z2_minus_z1 > 0) {
+    const T sin2 = -w1 / r.z2_minus_z1, cos2 = w2 / r.z2_minus_z1;
+    const T F_phi0 = sqrt(sin2) * detail::carlson_rf<T>(cos2, r.m1 + r.m * cos2, T(1));
+    u0_ = (P > 0) ? T(-F_phi0) : F_phi0;
+  } else {
+    u0_ = 0;
+  }
+
+  // Characteristics: 1 - z = (1 - z1)(1 - n1 sn^2), 1 + z = (1 + z1)(1 - n2 sn^2).
+  n1_ = r.z2_minus_z1 / r.one_minus_z1;
+  one_minus_n1_ = r.one_minus_z2 / r.one_minus_z1;
+  // I2 by Pi(n2) cancels like |n2| as z1 -> -1; there use v = u - K, where
+  // 1/(1 + z) = dn^2(v) / ((1 + z2)(1 - N sn^2(v))), N = m (1 + z3)/(1 + z2) in [m, 1).
+  n_form_ = modulus_.periodic() && r.one_plus_z1 < r.z2_minus_z1 / 2 && r.one_plus_z1 > 0;
+  if (n_form_) {
+    N_ = r.z2_minus_z1 * r.F_z3_plus_one / (r.F_z3_minus_z1 * r.one_plus_z2);
+    one_minus_N_ = r.one_plus_z1 * r.F_z3_minus_z2 / (r.F_z3_minus_z1 * r.one_plus_z2);
+    n2_ = N_;
+    one_minus_n2_ = one_minus_N_;
+  } else {
+    n2_ = -r.z2_minus_z1 / r.one_plus_z1;
+    one_minus_n2_ = r.one_plus_z2 / r.one_plus_z1;
+  }
+  if (modulus_.periodic()) {
+    const auto complete = detail::carlson_rf_rj<T, 2>(
+        T(0), r.m1, T(1), {A_ != 0 ? one_minus_n1_ : T(1), B_ != 0 ? one_minus_n2_ : T(1)});
+    cpl_pix1_ = complete.rj[0] / 3;
+    cpl_pix2_ = complete.rj[1] / 3;
+  } else {
+    cpl_pix1_ = cpl_pix2_ = T(0);
+  }
+  phase0_ = phase(u0_);
+
+  // M(0) and d3(0) for the position formulas.
+  const Height h0 = height(phase0_.at_u);
+  const RodState<T> s0 = frame_state(T(0), p_.alpha0, h0, p_.gamma0, phase0_.at_u);
+  M0_ = s0.M;
+  d30_ = s0.d3;
+}
+
+template <class T>
+typename ClosedFormRod<T>::Height ClosedFormRod<T>::height(const JacobiValues<T>& j) const {
+  using std::sqrt;
+  const CubicRoots<T>& r = roots_;
+  const T sn2 = j.sn * j.sn, cn2 = j.cn * j.cn;
+  Height h;
+  h.z = (sn2 <= T(0.5)) ? T(r.z1 + r.z2_minus_z1 * sn2) : T(r.z2 - r.z2_minus_z1 * cn2);
+  const T sqrt_delta = sqrt(r.z2_minus_z1);
+  h.sqrt_one_minus_z = signed_at_top_ ? T(sqrt_delta * j.cn) : T(sqrt(r.one_minus_z2 + r.z2_minus_z1 * cn2));
+  h.sqrt_one_plus_z = signed_at_bottom_ ? T(sqrt_delta * j.sn) : T(sqrt(r.one_plus_z1 + r.z2_minus_z1 * sn2));
+  return h;
+}
+
+template <class T>
+typename ClosedFormRod<T>::Phase ClosedFormRod<T>::phase(const T& u) const {
+  const CubicRoots<T>& r = roots_;
+  Phase out;
+  const ReducedJacobi<T> red = modulus_.reduce(u);
+  out.at_u = red.at_u();
+  const T &sn = red.at_r.sn, &cn = red.at_r.cn, &dn = red.at_r.dn;
+  const T sn3 = sn * sn * sn;
+  const T periods = T(static_cast<double>(red.period));
+  const T sn2 = sn * sn, cn2 = cn * cn;
+  const T p1 = (r.one_minus_z2 + r.z2_minus_z1 * cn2) / r.one_minus_z1;  // 1 - n1 sn^2
+  const T p2 = (r.one_plus_z1 + r.z2_minus_z1 * sn2) / r.one_plus_z1;    // 1 - n2 sn^2
+  const bool need1 = A_ != 0, need2 = B_ != 0 && !n_form_;
+  const auto v = detail::carlson_rf_rj<T, 3>(cn2, dn * dn, T(1),
+                                             {T(1), need1 ? p1 : T(1), need2 ? p2 : T(1)});
+  const T D_complete = modulus_.periodic() ? modulus_.D() : T(0);
+  out.D = sn3 * v.rj[0] / 3 + 2 * periods * D_complete;
+  out.pix1 = need1 ? T(sn3 * v.rj[1] / 3 + 2 * periods * cpl_pix1_) : T(0);
+  out.pix2 = need2 ? T(sn3 * v.rj[2] / 3 + 2 * periods * cpl_pix2_) : T(0);
+  if (B_ != 0 && n_form_) {
+    // v = u - K reduced from the values at r (DLMF 22.4.3): sn(r -+ K) = -+ cd r, ...
+    const T kp = modulus_.kprime();
+    const bool upper = sn >= 0;
+    const T sn_v = upper ? T(-cn / dn) : T(cn / dn);
+    const T cn_v = upper ? T(kp * sn / dn) : T(-kp * sn / dn);
+    const T dn_v = kp / dn;
+    const T periods_v = T(static_cast<double>(upper ? red.period : red.period - 1));
+    const T one_plus_z = r.one_plus_z1 + r.z2_minus_z1 * sn2;
+    const T pN = one_plus_z * dn_v * dn_v / r.one_plus_z2;  // 1 - N sn^2(v)
+    const auto w = detail::carlson_rf_rj<T, 1>(cn_v * cn_v, dn_v * dn_v, T(1), {pN});
+    out.pix2 = sn_v * sn_v * sn_v * w.rj[0] / 3 + 2 * periods_v * cpl_pix2_;
+  }
+  return out;
+}
+
+template <class T>
+T ClosedFormRod<T>::alpha_rate(const Height& h) const {
+  // (Mz - M3 z)/(1 - z^2) = A/(1 - z) + B/(1 + z); a zero coefficient drops its pole.
+  T rate(0);
+  if (A_ != 0) rate += A_ / (h.sqrt_one_minus_z * h.sqrt_one_minus_z);
+  if (B_ != 0) rate += B_ / (h.sqrt_one_plus_z * h.sqrt_one_plus_z);
+  return rate;
+}
+
+template <class T>
+T ClosedFormRod<T>::gamma_rate(const Height& h) const {
+  T rate = (1 / p_.twist_ratio - 1) * p_.M3;
+  if (A_ != 0) rate -= A_ / (h.sqrt_one_minus_z * h.sqrt_one_minus_z);
+  if (B_ != 0) rate += B_ / (h.sqrt_one_plus_z * h.sqrt_one_plus_z);
+  return rate;
+}
+
+template <class T>
+RodState<T> ClosedFormRod<T>::frame_state(const T& s, const T& alpha, const Height& h, const T& gamma,
+                                          const JacobiValues<T>& j) const {
+  using std::atan2;
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  RodState<T> st;
+  st.s = s;
+  st.z = h.z;
+  st.alpha = alpha;
+  st.gamma = gamma;
+  const T sb = h.sqrt_one_minus_z * h.sqrt_one_plus_z, cb = h.z;
+  st.beta = atan2(sb, cb);
+  const T ca = cos(alpha), sa = sin(alpha), cg = cos(gamma), sg = sin(gamma);
+  st.d1 = Vec3<T>(ca * cb * cg - sa * sg, sa * cb * cg + ca * sg, -sb * cg);
+  st.d2 = Vec3<T>(-ca * cb * sg - sa * cg, -sa * cb * sg + ca * cg, sb * sg);
+  st.d3 = Vec3<T>(ca * sb, sa * sb, cb);
+  // alpha' sin(beta) = A sqrt((1+z)/(1-z)) + B sqrt((1-z)/(1+z)); beta' = -z'/sin(beta) with
+  // z' = 2 (z2 - z1) lambda sn cn dn, each factor sqrt(z2 - z1) cn / sqrt(1 - z) etc. bounded.
+  const CubicRoots<T>& r = roots_;
+  T alpha_sinb(0);
+  if (A_ != 0) alpha_sinb += A_ * h.sqrt_one_plus_z / h.sqrt_one_minus_z;
+  if (B_ != 0) alpha_sinb += B_ * h.sqrt_one_minus_z / h.sqrt_one_plus_z;
+  T beta_rate(0);
+  if (r.z2_minus_z1 > 0) {
+    const T sqrt_delta = sqrt(r.z2_minus_z1);
+    const T top = signed_at_top_ ? T(1) : T(sqrt_delta * j.cn / h.sqrt_one_minus_z);
+    const T bottom = signed_at_bottom_ ? T(1) : T(sqrt_delta * j.sn / h.sqrt_one_plus_z);
+    beta_rate = -2 * lambda_ * j.dn * top * bottom;
+  }
+  const T kappa3 = p_.M3 / p_.twist_ratio;  // = alpha' cos(beta) + gamma' (eqn 2), exactly
+  st.kappa = Vec3<T>(-alpha_sinb * cg + beta_rate * sg, alpha_sinb * sg + beta_rate * cg, kappa3);
+  st.M = st.kappa[0] * st.d1 + st.kappa[1] * st.d2 + p_.M3 * st.d3;
+  return st;
+}
+
+template <class T>
+RodState<T> ClosedFormRod<T>::state(const T& s) const {
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  if (!is_finite(s)) throw InvalidInput("s", "must be finite");
+  const CubicRoots<T>& r = roots_;
+  const T &M3 = p_.M3, &b = p_.twist_ratio;
+  if (straight()) {
+    const Height h{p_.z0, sqrt(r.one_minus_z1), sqrt(r.one_plus_z1)};
+    RodState<T> st = frame_state(s, p_.alpha0, h, p_.gamma0, JacobiValues<T>{T(0), T(1), T(1)});
+    st.R = s * d30_;
+    return st;
+  }
+  const Phase ph = phase(lambda_ * s + u0_);
+  const Height h = height(ph.at_u);
+  // I1 = int ds/(1 - z), I2 = int ds/(1 + z) (CLOSED_FORM_NOTES.md 5).
+  T A_I1(0), B_I2(0);
+  if (A_ != 0)
+    A_I1 = A_ * (s + r.z2_minus_z1 * (ph.pix1 - phase0_.pix1) / (lambda_ * r.one_minus_z1)) / r.one_minus_z1;
+  if (B_ != 0) {
+    if (n_form_) {
+      const T cN = r.F_z3_minus_z2 * N_ / (r.one_plus_z2 * r.F_z3_plus_one);
+      B_I2 = B_ * (s / r.one_plus_z2 + cN * (ph.pix2 - phase0_.pix2) / lambda_);
+    } else {
+      B_I2 = B_ * (s - r.z2_minus_z1 * (ph.pix2 - phase0_.pix2) / (lambda_ * r.one_plus_z1)) / r.one_plus_z1;
+    }
+  }
+  const T alpha = p_.alpha0 + A_I1 + B_I2;
+  const T gamma = p_.gamma0 + (1 / b - 1) * M3 * s - A_I1 + B_I2;
+  RodState<T> st = frame_state(s, alpha, h, gamma, ph.at_u);
+  // Position: R_Z = z1 s + (z2 - z1)/lambda [D(am u) - D(am u0)]; across Z from M + R x F = M(0).
+  const T RZ = r.z1 * s + r.z2_minus_z1 * (ph.D - phase0_.D) / lambda_;
+  if (p_.F > 0) {
+    st.R = Vec3<T>((st.M[1] - M0_[1]) / p_.F, (M0_[0] - st.M[0]) / p_.F, RZ);
+  } else {
+    // F = 0: M is constant and d3 turns about it at the rate |M| (a helix), in closed form.
+    const T w = sqrt(M0_.squaredNorm());
+    const Vec3<T> n = M0_ / w;
+    const T along = n.dot(d30_);
+    const Vec3<T> across = d30_ - along * n;
+    st.R = along * s * n + (sin(w * s) * across + (1 - cos(w * s)) * n.cross(d30_)) / w;
+  }
+  return st;
+}
+
+template <class T>
+std::vector<RodState<T>> ClosedFormRod<T>::states(const std::vector<T>& s) const {
+  std::vector<RodState<T>> out;
+  out.reserve(s.size());
+  for (const T& si : s) out.push_back(state(si));
+  return out;
+}
+
+// Quadrature cross-checks: the same integrands integrated numerically, piecewise between the
+// turning points of z (u = lambda s + u0 a multiple of K), where the peaks near z = +-1 sit.
+
+template <class T>
+std::vector<T> ClosedFormRod<T>::quadrature_breaks(const T& s) const {
+  using std::ceil;
+  using std::floor;
+  std::vector<T> breaks{T(0)};
+  if (!straight() && modulus_.periodic()) {
+    const T K = modulus_.K();
+    const T u_end = lambda_ * s + u0_;
+    const double lo = to_double((s >= 0 ? u0_ : u_end) / K), hi = to_double((s >= 0 ? u_end : u0_) / K);
+    for (long j = static_cast<long>(std::floor(lo)) + 1; j <= static_cast<long>(std::ceil(hi)) - 1; ++j) {
+      const T sigma = (T(static_cast<double>(j)) * K - u0_) / lambda_;
+      if ((s >= 0 && sigma > 0 && sigma < s) || (s < 0 && sigma < 0 && sigma > s)) breaks.push_back(sigma);
+    }
+    if (s < 0) std::reverse(breaks.begin() + 1, breaks.end());
+  }
+  breaks.push_back(s);
+  return breaks;
+}
+
+template <class T>
+template <class Integrand>
+T ClosedFormRod<T>::integrate_piecewise(const Integrand& f, const T& s) const {
+  const detail::GaussLegendre<T> rule(24);
+  const T tolerance = 64 * ScalarTraits<T>::epsilon();
+  const std::vector<T> breaks = quadrature_breaks(s);
+  T sum(0);
+  for (std::size_t i = 0; i + 1 < breaks.size(); ++i) sum += rule.integrate(f, breaks[i], breaks[i + 1], tolerance);
+  return sum;
+}
+
+template <class T>
+typename ClosedFormRod<T>::Height ClosedFormRod<T>::height_at(const T& sigma) const {
+  if (straight()) {
+    using std::sqrt;
+    return Height{p_.z0, sqrt(roots_.one_minus_z1), sqrt(roots_.one_plus_z1)};
+  }
+  return height(modulus_.sncndn(lambda_ * sigma + u0_));
+}
+
+template <class T>
+T ClosedFormRod<T>::alpha_by_quadrature(const T& s) const {
+  return p_.alpha0 + integrate_piecewise([&](const T& sigma) { return alpha_rate(height_at(sigma)); }, s);
+}
+
+template <class T>
+T ClosedFormRod<T>::gamma_by_quadrature(const T& s) const {
+  return p_.gamma0 + integrate_piecewise([&](const T& sigma) { return gamma_rate(height_at(sigma)); }, s);
+}
+
+template <class T>
+Vec3<T> ClosedFormRod<T>::position_by_quadrature(const T& s) const {
+  Vec3<T> R;
+  for (int i = 0; i < 3; ++i)
+    R[i] = integrate_piecewise([&](const T& sigma) { return state(sigma).d3[i]; }, s);
+  return R;
+}
 
 }  // namespace kirchhoff

@@ -14,6 +14,7 @@
 #include <type_traits>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <boost/math/constants/constants.hpp>
 #include <boost/multiprecision/float128.hpp>
 #include <boost/multiprecision/mpfr.hpp>
