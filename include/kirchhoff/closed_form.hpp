@@ -195,15 +195,15 @@ ClosedFormRod<T>::ClosedFormRod(const RodParameters<T>& parameters)
                            -2 * E0 + 4 * F * z0 - M3 * M3, 2 * F};
   CubicRoots<T>& r = roots_;
   if (c[2] == 0 && c[3] == 0) {  // F = 0 and M = 0: the straight, unstressed rod
-    lambda_ = 0;
-    u0_ = 0;
+    lambda_ = T(0);
+    u0_ = T(0);
     r.z1 = r.z2 = z0;
-    r.z2_minus_z1 = 0;
+    r.z2_minus_z1 = T(0);
     r.one_minus_z1 = r.one_minus_z2 = one_minus_z0;
     r.one_plus_z1 = r.one_plus_z2 = one_plus_z0;
     r.F_z3_minus_z1 = r.F_z3_minus_z2 = r.F_z3_minus_one = r.F_z3_plus_one = T(0);
-    r.m = 0;
-    r.m1 = 1;
+    r.m = T(0);
+    r.m1 = T(1);
     d30_ = Vec3<T>(sqrt(sin2_beta0), T(0), z0);
     M0_ = Vec3<T>::Zero();
     return;
@@ -215,7 +215,7 @@ ClosedFormRod<T>::ClosedFormRod(const RodParameters<T>& parameters)
                                  : detail::bracketed_cubic_root<T>(c, T(0), one_minus_z0);
   const T e1 = c[2] + c[3] * w_near, e0 = c[1] + e1 * w_near;
   T disc = e1 * e1 - 4 * c[3] * e0;
-  if (disc < 0) disc = 0;
+  if (disc < 0) disc = T(0);
   const T sq = sqrt(disc);
   const T qq = (e1 > 0) ? T(-(e1 + sq) / 2) : T((sq - e1) / 2);
   T w_other, F_w3;
@@ -246,7 +246,7 @@ ClosedFormRod<T>::ClosedFormRod(const RodParameters<T>& parameters)
   } else {
     r.F_z3_minus_z1 = F_w3_minus_other;
     r.F_z3_minus_z2 = F_w3_minus_other - F * r.z2_minus_z1;
-    if (r.F_z3_minus_z2 < 0) r.F_z3_minus_z2 = 0;
+    if (r.F_z3_minus_z2 < 0) r.F_z3_minus_z2 = T(0);
   }
   r.F_z3_plus_one = F_w3 + F * one_plus_z0;
   // 1 - z2 and z3 - 1: the smaller of the two from (1 - z2) F (z3 - 1) = 2 A^2 / (1 - z1).
@@ -266,7 +266,7 @@ ClosedFormRod<T>::ClosedFormRod(const RodParameters<T>& parameters)
     const T direct = one_plus_z0 + w1;
     const T denom = r.one_plus_z2 * r.F_z3_plus_one;
     r.one_plus_z1 = (direct < T(0.5) && denom > 0) ? T(2 * B_ * B_ / denom) : direct;
-    if (r.one_plus_z1 < 0) r.one_plus_z1 = 0;
+    if (r.one_plus_z1 < 0) r.one_plus_z1 = T(0);
   }
   r.m = F * r.z2_minus_z1 / r.F_z3_minus_z1;
   r.m1 = r.F_z3_minus_z2 / r.F_z3_minus_z1;
@@ -276,8 +276,8 @@ ClosedFormRod<T>::ClosedFormRod(const RodParameters<T>& parameters)
   // Removable poles: z2 = 1 with A = 0 (or z1 = -1 with B = 0) is reached and passed through.
   signed_at_top_ = (A_ == 0 && r.one_minus_z2 == 0);
   signed_at_bottom_ = (B_ == 0 && r.one_plus_z1 == 0);
-  if (r.one_minus_z2 == 0) A_ = 0;  // consistent to rounding: 4A^2 = 2F(1-z1)(1-z2)(z3-1)
-  if (r.one_plus_z1 == 0) B_ = 0;
+  if (r.one_minus_z2 == 0) A_ = T(0);  // consistent to rounding: 4A^2 = 2F(1-z1)(1-z2)(z3-1)
+  if (r.one_plus_z1 == 0) B_ = T(0);
 
   // Phase: sn^2(u0) = (z0 - z1)/(z2 - z1); u0 > 0 when z'(0) = -sin(beta0) P > 0. At P = 0, z0 is
   // a root itself: u0 = 0 (z0 = z1) or K (z0 = z2) exactly, with no rounding choosing.
@@ -286,7 +286,7 @@ ClosedFormRod<T>::ClosedFormRod(const RodParameters<T>& parameters)
     const T F_phi0 = sqrt(sin2) * detail::carlson_rf<T>(cos2, r.m1 + r.m * cos2, T(1));
     u0_ = (P > 0) ? T(-F_phi0) : F_phi0;
   } else {
-    u0_ = 0;
+    u0_ = T(0);
   }
 
   // Characteristics: 1 - z = (1 - z1)(1 - n1 sn^2), 1 + z = (1 + z1)(1 - n2 sn^2).

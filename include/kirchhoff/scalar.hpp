@@ -38,6 +38,41 @@ struct IsJet : std::false_type {};
 template <class T, int N>
 struct IsJet<ceres::Jet<T, N>> : std::true_type {};
 
+/// ceres::Jet mixes only with its own scalar (double); generic code writes integer literals
+/// (`2 * x`, `1 - z`, `x > 0`), so these forward int operands as double. Declared here, before
+/// any template of the library, so that unqualified operator lookup inside namespace kirchhoff
+/// finds them.
+#define KIRCHHOFF_JET_INT_ARITHMETIC(op)                                                  \
+  template <int N>                                                                        \
+  ceres::Jet<double, N> operator op(int a, const ceres::Jet<double, N>& x) {              \
+    return static_cast<double>(a) op x;                                                   \
+  }                                                                                       \
+  template <int N>                                                                        \
+  ceres::Jet<double, N> operator op(const ceres::Jet<double, N>& x, int a) {              \
+    return x op static_cast<double>(a);                                                   \
+  }
+#define KIRCHHOFF_JET_INT_COMPARISON(op)                                                  \
+  template <int N>                                                                        \
+  bool operator op(int a, const ceres::Jet<double, N>& x) {                               \
+    return static_cast<double>(a) op x.a;                                                 \
+  }                                                                                       \
+  template <int N>                                                                        \
+  bool operator op(const ceres::Jet<double, N>& x, int a) {                               \
+    return x.a op static_cast<double>(a);                                                 \
+  }
+KIRCHHOFF_JET_INT_ARITHMETIC(+)
+KIRCHHOFF_JET_INT_ARITHMETIC(-)
+KIRCHHOFF_JET_INT_ARITHMETIC(*)
+KIRCHHOFF_JET_INT_ARITHMETIC(/)
+KIRCHHOFF_JET_INT_COMPARISON(<)
+KIRCHHOFF_JET_INT_COMPARISON(>)
+KIRCHHOFF_JET_INT_COMPARISON(<=)
+KIRCHHOFF_JET_INT_COMPARISON(>=)
+KIRCHHOFF_JET_INT_COMPARISON(==)
+KIRCHHOFF_JET_INT_COMPARISON(!=)
+#undef KIRCHHOFF_JET_INT_ARITHMETIC
+#undef KIRCHHOFF_JET_INT_COMPARISON
+
 /// Traits of a scalar type: machine epsilon at the current precision, pi, and the conversion
 /// of the leading (value) part to double. For ceres::Jet the value part is `.a`.
 template <class T>

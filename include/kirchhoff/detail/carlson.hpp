@@ -54,6 +54,8 @@ struct CarlsonValues {
 template <class T, std::size_t N>
 CarlsonValues<T, N> carlson_rf_rj(T x, T y, T z, std::array<T, N> p) {
   using std::abs;
+  using std::log;
+  using std::log1p;
   using std::pow;
   using std::sqrt;
   const T eps = ScalarTraits<T>::epsilon();
@@ -80,16 +82,21 @@ CarlsonValues<T, N> carlson_rf_rj(T x, T y, T z, std::array<T, N> p) {
     for (std::size_t k = 0; k < N && done; ++k) done = qj[k] <= fourn * abs(aj[k]);
     if (done) break;
     if (pass > max_passes) throw std::domain_error("carlson_rf_rj: no convergence (two arguments zero?)");
-    const T sx = sqrt(x), sy = sqrt(y), sz = sqrt(z);
+    // An argument that is exactly 0 (complete integrals) keeps a zero derivative part for Jets.
+    const auto root = [](const T& v) { return v == 0 ? T(0) : T(sqrt(v)); };
+    const T sx = root(x), sy = root(y), sz = root(z);
     const T lambda = sx * sy + sx * sz + sy * sz;
     for (std::size_t k = 0; k < N; ++k) {
       const T sp = sqrt(p[k]);
       const T dn = (sp + sx) * (sp + sy) * (sp + sz);
       const T e = delta[k] / (fourn * fourn * fourn * dn * dn);
       if (e < T(-0.5) && e > T(-1.5)) {
-        // 1 + e directly, without cancellation (as Boost.Math does): duplication of RJ itself.
-        const T one_plus_e = 2 * sp * (p[k] + sx * (sy + sz) + sy * sz) / dn;
-        rc_sum[k] += carlson_rc1p<T>(one_plus_e - 1) / (fourn * dn);
+        // b = 1 + e directly, without cancellation (as Boost.Math does): duplication of RJ
+        // itself; 0 < b < 1/2 here, and RC(1, b) = atanh(t)/t = (2 log1p(t) - log b)/(2t) with
+        // t = sqrt(1 - b) keeps b's relative accuracy (b - 1 would lose it).
+        const T b = 2 * sp * (p[k] + sx * (sy + sz) + sy * sz) / dn;
+        const T t = sqrt(1 - b);
+        rc_sum[k] += (2 * log1p(t) - log(b)) / (2 * t) / (fourn * dn);
       } else {
         rc_sum[k] += carlson_rc1p<T>(e) / (fourn * dn);
       }
