@@ -7,6 +7,7 @@ find_library(FLINT_LIBRARY flint REQUIRED)
 
 add_library(kirchhoff_test_support STATIC
   support/test_support.cpp
+  support/arb_oracle.cpp
 )
 target_include_directories(kirchhoff_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} /usr/include/flint)
 target_link_libraries(kirchhoff_test_support PUBLIC kirchhoff::kirchhoff GTest::gtest ${ARB_LIBRARY} ${FLINT_LIBRARY})
@@ -23,3 +24,5 @@ function(kirchhoff_add_test name)
 endfunction()
 
 kirchhoff_add_test(test_scalar LABEL unit SOURCES test_scalar.cpp)
+kirchhoff_add_test(test_elliptic LABEL unit SOURCES test_elliptic.cpp)
+kirchhoff_add_test(test_elliptic_mpfr LABEL mpfr SOURCES test_elliptic_mpfr.cpp)

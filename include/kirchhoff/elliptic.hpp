@@ -163,8 +163,10 @@ template <class T>
 ReducedAmplitude<T> reduce_amplitude(const T& phi) {
   using std::cos;
   using std::sin;
+  using std::abs;
   const T pi = ScalarTraits<T>::pi();
-  const long j = std::lround(to_double(phi / pi));
+  // No reduction for |phi| <= pi/2: phi = fl(pi/2) would round to j = 1 and lose r's accuracy.
+  const long j = (abs(phi) <= pi / 2) ? 0 : std::lround(to_double(phi / pi));
   const T r = phi - T(static_cast<double>(j)) * pi;
   return {j, sin(r), cos(r)};
 }
@@ -195,38 +197,62 @@ T ellint_D(const T& phi, const T& m, const T& m1) {
   return value;
 }
 
-/// E(phi|m) = F - m D.
+/// E(phi|m) = m1 F + (m m1/3) sin^3 RD(c^2, 1, Delta^2) + m sin cos / Delta (DLMF 19.25.10 form;
+/// every term has the sign of phi, so nothing cancels as m -> 1, unlike F - m D).
 template <class T>
 T ellint_E(const T& phi, const T& m, const T& m1) {
+  using std::sqrt;
   const ReducedAmplitude<T> a = reduce_amplitude(phi);
   const T s = a.sin_r, c = a.cos_r;
   const T d2 = m1 + m * c * c;
-  const auto v = detail::carlson_rf_rj<T, 1>(c * c, d2, T(1), {T(1)});
-  T value = s * v.rf - m * s * s * s * v.rj[0] / 3;
+  if (m1 == 0) {  // E(phi|1) = sin phi_r + 2 j
+    return s + 2 * T(static_cast<double>(a.period));
+  }
+  // RJ(c^2, d2, 1, d2) = RD(c^2, 1, d2).
+  const auto v = detail::carlson_rf_rj<T, 1>(c * c, d2, T(1), {d2});
+  T value = m1 * s * v.rf + m * m1 * s * s * s * v.rj[0] / 3 + m * s * c / sqrt(d2);
   if (a.period != 0) {
-    // Complete E = RF(0, m1, 1) - m RD(0, m1, 1)/3; finite at m1 = 0 (E(1) = 1).
-    const auto w = detail::carlson_rf_rj<T, 1>(T(0), m1, T(1), {T(1)});
-    value += 2 * T(static_cast<double>(a.period)) * (m1 == 0 ? T(1) : T(w.rf - m * w.rj[0] / 3));
+    // Complete E = m1 RF(0, m1, 1) + (m m1/3) RD(0, 1, m1).
+    const auto w = detail::carlson_rf_rj<T, 1>(T(0), m1, T(1), {m1});
+    value += 2 * T(static_cast<double>(a.period)) * (m1 * w.rf + m * m1 * w.rj[0] / 3);
   }
   return value;
 }
 
 /// Pi(n; phi|m) for n < 1 (Boost's sign: the integrand has 1 - n sin^2).
+/// For n < 0, F + n (...) would cancel (by a factor ~ sqrt(-n)); A&S 17.7.15 maps it to
+/// N = (m - n)/(1 - n) in [m, 1), 1 - N = m1/(1 - n), with terms of one sign:
+///   Pi(n) = -n m1/((1 - n)(m - n)) Pi(N) + m/(m - n) F
+///           + sqrt(-n/((m - n)(1 - n))) atan(sqrt(-n N) sin cos / Delta).
 template <class T>
 T ellint_Pi(const T& n, const T& phi, const T& m, const T& m1) {
+  using std::atan;
+  using std::sqrt;
   if (!(n < 1)) throw std::domain_error("ellint_Pi: need n < 1 (n >= 1 is a principal value)");
   const ReducedAmplitude<T> a = reduce_amplitude(phi);
   const T s = a.sin_r, c = a.cos_r;
   const T d2 = m1 + m * c * c;
-  const T p = (1 - n) + n * c * c;  // 1 - n sin^2, a sum of non-negative terms for 0 <= n < 1
+  const bool negative = n < 0;
+  const T nu = -n;  // > 0 when negative
+  const T N = negative ? T((m + nu) / (1 + nu)) : n;
+  const T N1 = negative ? T(m1 / (1 + nu)) : T(1 - n);
+  const T p = N1 + N * c * c;  // 1 - N sin^2, a sum of non-negative terms for 0 <= N < 1
   const auto v = detail::carlson_rf_rj<T, 1>(c * c, d2, T(1), {p});
-  T value = s * v.rf + n * s * s * s * v.rj[0] / 3;
+  T value = s * v.rf + N * s * s * s * v.rj[0] / 3;  // Pi(N; phi_r)
+  T complete_pi(0), complete_k(0);
   if (a.period != 0) {
     if (m1 == 0) throw std::domain_error("ellint_Pi: |phi| > pi/2 at m = 1 diverges");
-    const auto w = detail::carlson_rf_rj<T, 1>(T(0), m1, T(1), {T(1 - n)});
-    value += 2 * T(static_cast<double>(a.period)) * (w.rf + n * w.rj[0] / 3);
+    const auto w = detail::carlson_rf_rj<T, 1>(T(0), m1, T(1), {N1});
+    complete_pi = w.rf + N * w.rj[0] / 3;
+    complete_k = w.rf;
   }
-  return value;
+  if (negative) {
+    const T mn = m + nu, n1 = 1 + nu;
+    const T cpi = nu * m1 / (n1 * mn), cf = m / mn;
+    value = cpi * value + cf * s * v.rf + sqrt(nu / (mn * n1)) * atan(sqrt(nu * N) * s * c / sqrt(d2));
+    complete_pi = cpi * complete_pi + cf * complete_k;  // the atan term vanishes at pi/2
+  }
+  return value + 2 * T(static_cast<double>(a.period)) * complete_pi;
 }
 
 }  // namespace kirchhoff

@@ -1,0 +1,42 @@
+/// Accuracy of carlson.hpp and elliptic.hpp in Mpfr at 128, 256 and 1024 bits against the Arb
+/// oracle at 2p + 32 bits (support/elliptic_accuracy.hpp). The bound A = 8 ulps (times 1 + kappa)
+/// is stricter than the requirement of p - 10 bits (1024 ulps), which is asserted as well.
+
+#include <gtest/gtest.h>
+
+#include "support/elliptic_accuracy.hpp"
+
+namespace kirchhoff {
+namespace {
+
+constexpr double kUlps = 8;
+
+class EllipticMpfr : public ::testing::TestWithParam<int> {
+ protected:
+  EllipticMpfr() : guard_(GetParam()) {}
+  MpfrPrecisionGuard guard_;
+};
+
+TEST_P(EllipticMpfr, Carlson) { test::check_carlson<Mpfr>(kUlps, 30, 51); }
+TEST_P(EllipticMpfr, Integrals) { test::check_integrals<Mpfr>(kUlps, 52); }
+TEST_P(EllipticMpfr, Jacobi) { test::check_jacobi<Mpfr>(kUlps, 53); }
+
+/// p - 10 bits at conditioning 1: F and sn at m1 = 2^-60, near the quarter period.
+TEST_P(EllipticMpfr, AgreesToPMinus10Bits) {
+  const int p = ScalarTraits<Mpfr>::bits();
+  const Mpfr m1 = ldexp(Mpfr(1), -60), m = 1 - m1;
+  const Mpfr phi = ScalarTraits<Mpfr>::pi() / 2 - Mpfr("1e-9");
+  const Mpfr F = test::arb_ellint_F(phi, m, m1, 2 * p + 32);
+  const Mpfr err_f = abs(Mpfr((ellint_F<Mpfr>(phi, m, m1) - F) / F));
+  EXPECT_LE(err_f, ldexp(Mpfr(1), 10 - p));
+  const EllipticModulus<Mpfr> mod(m, m1);
+  const Mpfr u = mod.K() * Mpfr("0.75");
+  const test::ArbJacobi J = test::arb_jacobi(u, m, m1, 2 * p + 32);
+  EXPECT_LE(abs(Mpfr((mod.sncndn(u).sn - J.sn) / J.sn)), ldexp(Mpfr(1), 10 - p));
+  EXPECT_LE(abs(Mpfr((mod.sncndn(u).dn - J.dn) / J.dn)), ldexp(Mpfr(1), 10 - p) * (1 + u));
+}
+
+INSTANTIATE_TEST_SUITE_P(Bits, EllipticMpfr, ::testing::Values(128, 256, 1024));
+
+}  // namespace
+}  // namespace kirchhoff
