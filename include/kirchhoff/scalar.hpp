@@ -18,6 +18,7 @@
 #include <boost/math/constants/constants.hpp>
 #include <boost/multiprecision/float128.hpp>
 #include <boost/multiprecision/mpfr.hpp>
+#include <boost/multiprecision/eigen.hpp>  // Eigen::NumTraits for Mpfr and Binary128
 #include <ceres/jet.h>
 
 namespace kirchhoff {

@@ -18,14 +18,16 @@
 namespace kirchhoff::detail {
 
 /// RC(1, 1 + e) for e > -1: atan(sqrt e)/sqrt e, atanh(sqrt -e)/sqrt -e, or their series
-/// sum_k (-e)^k / (2k + 1) for |e| <= 1/64 (the common case late in the duplication loop).
+/// sum_k (-e)^k / (2k + 1) for |e| <= series_limit (the common case late in the duplication
+/// loop). With series_limit = (eps/4)^(1/8) the series needs at most 8 terms, which is what makes
+/// it cheaper than atan at every precision (at 256 bits a longer series costs more than MPFR's atan).
 template <class T>
-T carlson_rc1p(const T& e) {
+T carlson_rc1p(const T& e, const T& series_limit = T(1) / 64) {
   using std::abs;
   using std::atan;
   using std::log1p;
   using std::sqrt;
-  if (abs(e) <= T(1) / 64) {
+  if (abs(e) <= series_limit) {
     const T eps = ScalarTraits<T>::epsilon();
     T sum(1), term(1);
     for (int k = 1; k < 10000; ++k) {
@@ -64,6 +66,7 @@ CarlsonValues<T, N> carlson_rf_rj(T x, T y, T z, std::array<T, N> p) {
   T af = af0;
   // Series of degree 7: truncation below eps once 4^-n Q < A with Q = (eps)^(-1/8) * spread.
   const T qscale = pow(eps / 4, T(-1) / 8);
+  const T series_limit = 1 / qscale;  // (eps/4)^(1/8): at most 8 terms of the RC series
   T qf = qscale * std::max({abs(af - x), abs(af - y), abs(af - z)});
   std::array<T, N> aj0, aj, delta, rc_sum, qj;
   for (std::size_t k = 0; k < N; ++k) {
@@ -98,7 +101,7 @@ CarlsonValues<T, N> carlson_rf_rj(T x, T y, T z, std::array<T, N> p) {
         const T t = sqrt(1 - b);
         rc_sum[k] += (2 * log1p(t) - log(b)) / (2 * t) / (fourn * dn);
       } else {
-        rc_sum[k] += carlson_rc1p<T>(e) / (fourn * dn);
+        rc_sum[k] += carlson_rc1p<T>(e, series_limit) / (fourn * dn);
       }
       p[k] = (p[k] + lambda) / 4;
       aj[k] = (aj[k] + lambda) / 4;

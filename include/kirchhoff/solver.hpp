@@ -1,0 +1,194 @@
+#pragma once
+/// The solve pipeline (paper Sec. 3, 4): stages chosen per problem, run in order on the unknowns
+///   simplex  Nelder-Mead on the paper's cost |r|^2/2 (GSL nmsimplex2 in double, the generic
+///            NelderMead below at any other precision);
+///   ceres    Levenberg-Marquardt on the residual vector with exact derivatives (ceres::Jet
+///            through the templated closed form), always in double;
+///   polish   Newton (minimum-norm Gauss-Newton steps) at the working precision, with a
+///            central-difference Jacobian in that precision, until the residual stops falling.
+/// A SolveSummary (Ceres style) reports every stage; `converged` is never set for a residual norm
+/// above the tolerance.
+
+#include <chrono>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "kirchhoff/boundary.hpp"
+#include "kirchhoff/problem.hpp"
+#include "kirchhoff/scalar.hpp"
+
+namespace kirchhoff {
+
+enum class SolveStatus {
+  Converged,     ///< residual_norm <= tolerance
+  NotConverged,  ///< the stages ran, the residual stayed above the tolerance
+  Failed,        ///< no stage could evaluate the problem (bad start, degenerate geometry)
+};
+std::string to_string(SolveStatus status);
+
+struct SolveOptions {
+  std::vector<std::string> stages{"simplex", "ceres"};  ///< any ordered subset of simplex, ceres, polish
+  double tolerance = 1e-12;   ///< target for the residual norm (scaled units)
+  int max_evaluations = 5000; ///< per stage, residual evaluations
+  /// Validates the stage names and numbers; throws InvalidInput naming "solver.<field>".
+  void validate() const;
+  static SolveOptions from_spec(const SolverSpec& spec);
+};
+
+/// One stage of a solve.
+struct StageSummary {
+  std::string name;          ///< simplex, ceres or polish
+  int evaluations = 0;       ///< residual (or cost) evaluations; a Ceres Jacobian counts as one
+  double initial_cost = 0;   ///< |r|^2/2 when the stage started
+  double final_cost = 0;     ///< |r|^2/2 when it stopped
+  double seconds = 0;        ///< wall time
+  std::string message;       ///< why it stopped
+};
+
+template <class T>
+struct SolveSummary {
+  SolveStatus status = SolveStatus::Failed;
+  ProblemKind kind = ProblemKind::ClampedLoaded;
+  int precision_bits = 53;                 ///< significand bits of T
+  std::vector<std::string> unknown_names;  ///< in the order of `unknowns`
+  std::vector<T> start;                    ///< where the first stage started
+  std::vector<T> unknowns;                 ///< the result
+  std::vector<T> residuals;                ///< at the result, in T
+  T initial_cost{0};                       ///< |r|^2/2 at the start
+  T cost{0};                               ///< |r|^2/2 at the result
+  T residual_norm{0};                      ///< |r| at the result
+  double tolerance = 0;                    ///< the target for residual_norm
+  std::vector<StageSummary> stages;
+  double seconds = 0;                      ///< all stages
+  int jacobian_rank = -1;                  ///< numerical rank of dr/dx at the result (-1: not computed)
+  int family_dimension = 0;                ///< unknowns - rank: dimension of the solutions through it
+  std::string message;                     ///< why the status is what it is
+
+  bool IsSolutionUsable() const { return status == SolveStatus::Converged; }
+  /// One line: status, cost from start to end, residual norm, evaluations, time.
+  std::string BriefReport() const;
+};
+
+/// Solves the problem of `spec` in the scalar T (set the Mpfr precision before calling).
+/// Throws InvalidInput for bad input; a solver that does not reach the tolerance returns
+/// NotConverged, one that cannot evaluate the problem at all returns Failed.
+template <class T>
+SolveSummary<T> solve(const ProblemSpec& spec, const SolveOptions& options);
+
+/// The same from an explicit start (in the order of problem.unknown_names()).
+template <class T>
+SolveSummary<T> solve(const BoundaryProblem<T>& problem, const BoundaryProblem<double>& problem_double,
+                      const std::vector<T>& start, const SolveOptions& options);
+
+// ---------------------------------------------------------------------------------------------
+// Generic stages (any T). The residual callback returns false where it cannot evaluate.
+
+namespace detail {
+
+/// Residual of a problem as a total function: false (and no output) where the closed form
+/// rejects the parameters or a value is not finite.
+template <class T>
+bool try_residual(const BoundaryProblem<T>& problem, const std::vector<T>& x, std::vector<T>& r) {
+  r.assign(problem.num_residuals(), T(0));
+  try {
+    problem.template residual<T>(x.data(), r.data());
+  } catch (const std::exception&) {
+    return false;
+  }
+  for (const T& ri : r)
+    if (!is_finite(ri)) return false;
+  return true;
+}
+
+template <class T>
+T half_squared_norm(const std::vector<T>& r) {
+  T sum(0);
+  for (const T& ri : r) sum += ri * ri;
+  return sum / 2;
+}
+
+/// Nelder-Mead (standard coefficients 1, 2, 1/2, 1/2) on cost(x) = |r(x)|^2/2, for T without
+/// GSL. Stops at cost <= target_cost, a simplex diameter <= size_tolerance, or max_evaluations.
+template <class T, class Cost>
+std::vector<T> nelder_mead(const Cost& cost, std::vector<T> x0, const std::vector<T>& step,
+                           const T& target_cost, const T& size_tolerance, int max_evaluations,
+                           StageSummary& stage) {
+  using std::abs;
+  const std::size_t n = x0.size();
+  std::vector<std::vector<T>> pts(n + 1, x0);
+  std::vector<T> f(n + 1);
+  int evals = 0;
+  const auto eval = [&](const std::vector<T>& x) {
+    ++evals;
+    return cost(x);
+  };
+  for (std::size_t i = 0; i < n; ++i) pts[i + 1][i] += step[i];
+  for (std::size_t i = 0; i <= n; ++i) f[i] = eval(pts[i]);
+  stage.message = "maximum evaluations";
+  while (evals < max_evaluations) {
+    // order: best first
+    std::vector<std::size_t> idx(n + 1);
+    for (std::size_t i = 0; i <= n; ++i) idx[i] = i;
+    std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return f[a] < f[b]; });
+    std::vector<std::vector<T>> p2(n + 1);
+    std::vector<T> f2(n + 1);
+    for (std::size_t i = 0; i <= n; ++i) {
+      p2[i] = pts[idx[i]];
+      f2[i] = f[idx[i]];
+    }
+    pts.swap(p2);
+    f.swap(f2);
+    T diameter(0);
+    for (std::size_t i = 1; i <= n; ++i)
+      for (std::size_t j = 0; j < n; ++j) diameter = std::max<T>(diameter, abs(pts[i][j] - pts[0][j]));
+    if (f[0] <= target_cost) {
+      stage.message = "cost below target";
+      break;
+    }
+    if (diameter <= size_tolerance) {
+      stage.message = "simplex size below tolerance";
+      break;
+    }
+    std::vector<T> centroid(n, T(0));
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = 0; j < n; ++j) centroid[j] += pts[i][j] / T(static_cast<double>(n));
+    const auto along = [&](const T& t) {
+      std::vector<T> x(n);
+      for (std::size_t j = 0; j < n; ++j) x[j] = centroid[j] + t * (pts[n][j] - centroid[j]);
+      return x;
+    };
+    const std::vector<T> xr = along(T(-1));
+    const T fr = eval(xr);
+    if (fr < f[0]) {
+      const std::vector<T> xe = along(T(-2));
+      const T fe = eval(xe);
+      if (fe < fr) { pts[n] = xe; f[n] = fe; } else { pts[n] = xr; f[n] = fr; }
+    } else if (fr < f[n - 1]) {
+      pts[n] = xr;
+      f[n] = fr;
+    } else {
+      const bool outside = fr < f[n];
+      const std::vector<T> xc = along(outside ? T(-0.5) : T(0.5));
+      const T fc = eval(xc);
+      if (fc < (outside ? fr : f[n])) {
+        pts[n] = xc;
+        f[n] = fc;
+      } else {  // shrink towards the best
+        for (std::size_t i = 1; i <= n; ++i) {
+          for (std::size_t j = 0; j < n; ++j) pts[i][j] = pts[0][j] + (pts[i][j] - pts[0][j]) / 2;
+          f[i] = eval(pts[i]);
+        }
+      }
+    }
+  }
+  stage.evaluations = evals;
+  std::size_t best = 0;
+  for (std::size_t i = 1; i <= n; ++i)
+    if (f[i] < f[best]) best = i;
+  return pts[best];
+}
+
+}  // namespace detail
+
+}  // namespace kirchhoff

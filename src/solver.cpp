@@ -1,0 +1,405 @@
+// The solve pipeline: GSL and Ceres glue, the Newton polish, and the instantiations for the
+// library's scalar types (double, long double, Binary128, Mpfr).
+
+#include "kirchhoff/solver.hpp"
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_multimin.h>
+
+#include <Eigen/Dense>
+#include <boost/multiprecision/eigen.hpp>
+#include <ceres/ceres.h>
+
+#include <cstdio>
+#include <memory>
+#include <sstream>
+#include <type_traits>
+
+namespace kirchhoff {
+
+std::string to_string(SolveStatus status) {
+  switch (status) {
+    case SolveStatus::Converged: return "converged";
+    case SolveStatus::NotConverged: return "not-converged";
+    case SolveStatus::Failed: return "failed";
+  }
+  return "failed";
+}
+
+void SolveOptions::validate() const {
+  if (stages.empty()) throw InvalidInput("solver.stages", "must name at least one stage");
+  for (const std::string& s : stages)
+    if (s != "simplex" && s != "ceres" && s != "polish")
+      throw InvalidInput("solver.stages", "unknown stage '" + s + "' (simplex, ceres, polish)");
+  if (!(tolerance > 0) || !std::isfinite(tolerance)) throw InvalidInput("solver.tolerance", "must be finite and > 0");
+  if (max_evaluations < 1) throw InvalidInput("solver.max_evaluations", "must be >= 1");
+}
+
+SolveOptions SolveOptions::from_spec(const SolverSpec& spec) {
+  SolveOptions o;
+  o.stages = spec.stages;
+  o.tolerance = spec.tolerance;
+  o.max_evaluations = spec.max_evaluations;
+  o.validate();
+  return o;
+}
+
+template <class T>
+std::string SolveSummary<T>::BriefReport() const {
+  char line[256];
+  int evaluations = 0;
+  for (const StageSummary& s : stages) evaluations += s.evaluations;
+  std::snprintf(line, sizeof line, "%s: cost %.3e -> %.3e, |r| = %.3e (tolerance %.1e), %d evaluations, %.3g s",
+                to_string(status).c_str(), to_double(initial_cost), to_double(cost), to_double(residual_norm),
+                tolerance, evaluations, seconds);
+  return line;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+/// Cost for the minimisers: +infinity where the residual cannot be evaluated.
+template <class T>
+T cost_or_infinity(const BoundaryProblem<T>& problem, const std::vector<T>& x) {
+  std::vector<T> r;
+  if (!detail::try_residual(problem, x, r)) return T(std::numeric_limits<double>::infinity());
+  return detail::half_squared_norm(r);
+}
+
+/// Initial simplex steps: a tenth of each unknown, at least 0.05 (scaled units).
+template <class T>
+std::vector<T> simplex_steps(const std::vector<T>& x) {
+  using std::abs;
+  std::vector<T> step(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) step[i] = std::max<T>(T(0.05), abs(x[i]) / 10);
+  return step;
+}
+
+// --- simplex in double: GSL nmsimplex2 ---
+
+struct GslCostContext {
+  const BoundaryProblem<double>* problem;
+  int evaluations = 0;
+};
+
+double gsl_cost(const gsl_vector* v, void* params) {
+  auto* ctx = static_cast<GslCostContext*>(params);
+  ++ctx->evaluations;
+  std::vector<double> x(v->size);
+  for (std::size_t i = 0; i < v->size; ++i) x[i] = gsl_vector_get(v, i);
+  const double c = cost_or_infinity(*ctx->problem, x);
+  return std::isfinite(c) ? c : GSL_POSINF;
+}
+
+std::vector<double> simplex_gsl(const BoundaryProblem<double>& problem, const std::vector<double>& x0,
+                                double target_cost, double size_tolerance, int max_evaluations,
+                                StageSummary& stage) {
+  const std::size_t n = x0.size();
+  GslCostContext ctx{&problem};
+  gsl_multimin_function fn{&gsl_cost, n, &ctx};
+  std::unique_ptr<gsl_vector, decltype(&gsl_vector_free)> x(gsl_vector_alloc(n), &gsl_vector_free);
+  std::unique_ptr<gsl_vector, decltype(&gsl_vector_free)> step(gsl_vector_alloc(n), &gsl_vector_free);
+  const std::vector<double> steps = simplex_steps(x0);
+  for (std::size_t i = 0; i < n; ++i) {
+    gsl_vector_set(x.get(), i, x0[i]);
+    gsl_vector_set(step.get(), i, steps[i]);
+  }
+  std::unique_ptr<gsl_multimin_fminimizer, decltype(&gsl_multimin_fminimizer_free)> s(
+      gsl_multimin_fminimizer_alloc(gsl_multimin_fminimizer_nmsimplex2, n), &gsl_multimin_fminimizer_free);
+  gsl_multimin_fminimizer_set(s.get(), &fn, x.get(), step.get());
+  stage.message = "maximum evaluations";
+  while (ctx.evaluations < max_evaluations) {
+    if (gsl_multimin_fminimizer_iterate(s.get()) != GSL_SUCCESS) {
+      stage.message = "GSL could not improve the simplex";
+      break;
+    }
+    if (s->fval <= target_cost) {
+      stage.message = "cost below target";
+      break;
+    }
+    if (gsl_multimin_fminimizer_size(s.get()) <= size_tolerance) {
+      stage.message = "simplex size below tolerance";
+      break;
+    }
+  }
+  stage.evaluations = ctx.evaluations;
+  std::vector<double> out(n);
+  for (std::size_t i = 0; i < n; ++i) out[i] = gsl_vector_get(s->x, i);
+  return out;
+}
+
+// --- Ceres Levenberg-Marquardt on the residual vector, exact Jacobian through Jets ---
+
+template <int kResiduals, int kUnknowns>
+struct CeresResidual {
+  const BoundaryProblem<double>* problem;
+  template <class J>
+  bool operator()(const J* x, J* r) const {
+    try {
+      problem->residual<J>(x, r);
+    } catch (const std::exception&) {
+      return false;
+    }
+    for (int i = 0; i < kResiduals; ++i)
+      if (!is_finite(r[i])) return false;
+    return true;
+  }
+};
+
+template <int kResiduals, int kUnknowns>
+ceres::CostFunction* make_cost_function(const BoundaryProblem<double>& problem) {
+  return new ceres::AutoDiffCostFunction<CeresResidual<kResiduals, kUnknowns>, kResiduals, kUnknowns>(
+      new CeresResidual<kResiduals, kUnknowns>{&problem});
+}
+
+std::vector<double> ceres_refine(const BoundaryProblem<double>& problem, std::vector<double> x,
+                                 int max_evaluations, StageSummary& stage) {
+  ceres::Problem cp;
+  ceres::CostFunction* cost = nullptr;
+  switch (problem.kind()) {
+    case ProblemKind::ClampedLoaded: cost = make_cost_function<3, 2>(problem); break;
+    case ProblemKind::ClampedPosition: cost = make_cost_function<3, 4>(problem); break;
+    case ProblemKind::ClampedPinned: cost = make_cost_function<6, 6>(problem); break;
+    case ProblemKind::ClampedClamped: cost = make_cost_function<9, 6>(problem); break;
+  }
+  cp.AddResidualBlock(cost, nullptr, x.data());
+  ceres::Solver::Options o;
+  o.minimizer_type = ceres::TRUST_REGION;
+  o.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  o.linear_solver_type = ceres::DENSE_QR;
+  o.max_num_iterations = std::max(1, max_evaluations / 2);
+  o.function_tolerance = 1e-30;
+  o.gradient_tolerance = 1e-30;
+  o.parameter_tolerance = 1e-17;
+  o.logging_type = ceres::SILENT;
+  o.minimizer_progress_to_stdout = false;
+  o.num_threads = 1;
+  ceres::Solver::Summary summary;
+  ceres::Solve(o, &cp, &summary);
+  stage.evaluations = summary.num_residual_evaluations + summary.num_jacobian_evaluations;
+  stage.message = summary.message;
+  return x;
+}
+
+// --- Newton polish at the working precision ---
+
+template <class T>
+using MatrixT = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
+template <class T>
+using VectorT = Eigen::Matrix<T, Eigen::Dynamic, 1>;
+
+/// Central-difference Jacobian in T: step eps^(1/3) max(1, |x_j|), error O(eps^(2/3)).
+template <class T>
+bool jacobian(const BoundaryProblem<T>& problem, const std::vector<T>& x, MatrixT<T>& J, int& evaluations) {
+  using std::abs;
+  using std::cbrt;
+  const int m = problem.num_residuals(), n = problem.num_unknowns();
+  J.resize(m, n);
+  const T h0 = cbrt(ScalarTraits<T>::epsilon());
+  std::vector<T> xp = x, rp, rm;
+  for (int j = 0; j < n; ++j) {
+    const T h = h0 * std::max<T>(T(1), abs(x[j]));
+    xp[j] = x[j] + h;
+    const bool ok_p = detail::try_residual(problem, xp, rp);
+    xp[j] = x[j] - h;
+    const bool ok_m = detail::try_residual(problem, xp, rm);
+    xp[j] = x[j];
+    evaluations += 2;
+    if (!ok_p || !ok_m) return false;
+    for (int i = 0; i < m; ++i) J(i, j) = (rp[i] - rm[i]) / (2 * h);
+  }
+  return true;
+}
+
+template <class T>
+T norm(const std::vector<T>& r) {
+  using std::sqrt;
+  return sqrt(2 * detail::half_squared_norm(r));
+}
+
+template <class T>
+std::vector<T> newton_polish(const BoundaryProblem<T>& problem, std::vector<T> x, int max_evaluations,
+                             StageSummary& stage) {
+  std::vector<T> r;
+  int evals = 1;
+  if (!detail::try_residual(problem, x, r)) {
+    stage.message = "residual not evaluable at the start";
+    stage.evaluations = evals;
+    return x;
+  }
+  T current = norm(r);
+  stage.message = "residual stopped decreasing";
+  for (int iteration = 0; iteration < 40 && evals < max_evaluations; ++iteration) {
+    if (current == 0) {
+      stage.message = "residual exactly zero";
+      break;
+    }
+    MatrixT<T> J;
+    if (!jacobian(problem, x, J, evals)) {
+      stage.message = "Jacobian not evaluable";
+      break;
+    }
+    VectorT<T> rv(r.size());
+    for (std::size_t i = 0; i < r.size(); ++i) rv[i] = r[i];
+    // Minimum-norm Gauss-Newton step: Newton for square systems, the nearest member of the
+    // solution family for under-determined ones (clamped-position).
+    const VectorT<T> dx = J.completeOrthogonalDecomposition().solve(rv);
+    bool improved = false;
+    T t(1);
+    for (int halving = 0; halving < 12; ++halving, t /= 2) {
+      std::vector<T> trial = x;
+      for (std::size_t j = 0; j < x.size(); ++j) trial[j] -= t * dx[j];
+      std::vector<T> rt;
+      ++evals;
+      if (detail::try_residual(problem, trial, rt) && norm(rt) < current) {
+        x = trial;
+        r = rt;
+        current = norm(rt);
+        improved = true;
+        break;
+      }
+    }
+    if (!improved) break;
+  }
+  if (evals >= max_evaluations) stage.message = "maximum evaluations";
+  stage.evaluations = evals;
+  return x;
+}
+
+template <class T>
+std::vector<T> convert(const std::vector<double>& x) {
+  std::vector<T> out;
+  for (double v : x) out.push_back(T(v));
+  return out;
+}
+
+template <class T>
+std::vector<double> to_doubles(const std::vector<T>& x) {
+  std::vector<double> out;
+  for (const T& v : x) out.push_back(to_double(v));
+  return out;
+}
+
+/// Numerical rank of the Jacobian (singular values above 1e-8 of the largest; the Jacobian
+/// itself is accurate to about eps^(2/3) of T, far below that threshold).
+template <class T>
+int numerical_rank(const BoundaryProblem<T>& problem, const std::vector<T>& x) {
+  MatrixT<T> J;
+  int evals = 0;
+  if (!jacobian(problem, x, J, evals)) return -1;
+  Eigen::MatrixXd Jd(J.rows(), J.cols());
+  for (int i = 0; i < J.rows(); ++i)
+    for (int j = 0; j < J.cols(); ++j) Jd(i, j) = to_double(J(i, j));
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(Jd);
+  const Eigen::VectorXd sv = svd.singularValues();
+  int rank = 0;
+  for (int i = 0; i < sv.size(); ++i)
+    if (sv[i] > 1e-8 * sv[0]) ++rank;
+  return rank;
+}
+
+}  // namespace
+
+template <class T>
+SolveSummary<T> solve(const BoundaryProblem<T>& problem, const BoundaryProblem<double>& problem_double,
+                      const std::vector<T>& start, const SolveOptions& options) {
+  options.validate();
+  const auto t0 = Clock::now();
+  SolveSummary<T> out;
+  out.kind = problem.kind();
+  out.precision_bits = ScalarTraits<T>::bits();
+  out.unknown_names = problem.unknown_names();
+  out.start = start;
+  out.tolerance = options.tolerance;
+  if (static_cast<int>(start.size()) != problem.num_unknowns())
+    throw InvalidInput("start", "needs one value per unknown");
+  std::vector<T> x = start;
+  std::vector<T> r;
+  const bool evaluable = detail::try_residual(problem, x, r);
+  out.initial_cost = evaluable ? detail::half_squared_norm(r) : T(std::numeric_limits<double>::infinity());
+  const T target_cost = T(options.tolerance) * T(options.tolerance) / 2;
+
+  for (std::size_t k = 0; k < options.stages.size(); ++k) {
+    const std::string& name = options.stages[k];
+    const bool last = k + 1 == options.stages.size();
+    StageSummary stage;
+    stage.name = name;
+    stage.initial_cost = to_double(cost_or_infinity(problem, x));
+    const auto ts = Clock::now();
+    if (name == "simplex") {
+      // Followed by a derivative-based stage, the simplex only has to reach its basin.
+      // Only a final simplex needs the working precision; before ceres or polish it runs in
+      // double (GSL), which is as good for finding the basin and far cheaper than MPFR.
+      const double size_tolerance = last ? 0.0 : 1e-6;
+      if constexpr (std::is_same_v<T, double>) {
+        x = simplex_gsl(problem, x, target_cost, size_tolerance, options.max_evaluations, stage);
+      } else if (!last) {
+        x = convert<T>(simplex_gsl(problem_double, to_doubles(x), to_double(target_cost), size_tolerance,
+                                   options.max_evaluations, stage));
+      } else {
+        const auto cost = [&](const std::vector<T>& y) { return cost_or_infinity(problem, y); };
+        x = detail::nelder_mead<T>(cost, x, simplex_steps(x), target_cost,
+                                   T(size_tolerance), options.max_evaluations, stage);
+      }
+    } else if (name == "ceres") {
+      if constexpr (std::is_same_v<T, double>) {
+        x = ceres_refine(problem_double, x, options.max_evaluations, stage);
+      } else {
+        x = convert<T>(ceres_refine(problem_double, to_doubles(x), options.max_evaluations, stage));
+      }
+    } else {
+      x = newton_polish(problem, x, options.max_evaluations, stage);
+    }
+    stage.seconds = seconds_since(ts);
+    stage.final_cost = to_double(cost_or_infinity(problem, x));
+    out.stages.push_back(stage);
+  }
+
+  out.unknowns = x;
+  if (!detail::try_residual(problem, x, r)) {
+    out.status = SolveStatus::Failed;
+    out.message = "the residual cannot be evaluated at the result";
+    out.cost = out.residual_norm = T(std::numeric_limits<double>::infinity());
+    out.seconds = seconds_since(t0);
+    return out;
+  }
+  out.residuals = r;
+  out.cost = detail::half_squared_norm(r);
+  out.residual_norm = norm(r);
+  out.jacobian_rank = numerical_rank(problem, x);
+  out.family_dimension = out.jacobian_rank < 0 ? 0 : problem.num_unknowns() - out.jacobian_rank;
+  if (out.residual_norm <= T(options.tolerance)) {
+    out.status = SolveStatus::Converged;
+    out.message = "residual norm within the tolerance";
+  } else {
+    out.status = SolveStatus::NotConverged;
+    out.message = "residual norm above the tolerance";
+  }
+  out.seconds = seconds_since(t0);
+  return out;
+}
+
+template <class T>
+SolveSummary<T> solve(const ProblemSpec& spec, const SolveOptions& options) {
+  const BoundaryProblem<T> problem(spec);
+  const BoundaryProblem<double> problem_double(spec);
+  return solve<T>(problem, problem_double, problem.start(), options);
+}
+
+#define KIRCHHOFF_INSTANTIATE_SOLVE(T)                                                              \
+  template struct SolveSummary<T>;                                                                   \
+  template SolveSummary<T> solve<T>(const ProblemSpec&, const SolveOptions&);                        \
+  template SolveSummary<T> solve<T>(const BoundaryProblem<T>&, const BoundaryProblem<double>&,       \
+                                    const std::vector<T>&, const SolveOptions&);
+KIRCHHOFF_INSTANTIATE_SOLVE(double)
+KIRCHHOFF_INSTANTIATE_SOLVE(long double)
+KIRCHHOFF_INSTANTIATE_SOLVE(Binary128)
+KIRCHHOFF_INSTANTIATE_SOLVE(Mpfr)
+#undef KIRCHHOFF_INSTANTIATE_SOLVE
+
+}  // namespace kirchhoff

@@ -1,0 +1,322 @@
+// The closed form against independent references: an rk8pd integration of the Kirchhoff system
+// (double), a Taylor-series integration (MPFR), its own quadrature forms, and itself at twice the
+// precision. Errors are absolute on quantities of order one (unit vectors, angles in radians,
+// curvatures and moments ~ 1, positions relative to max(1, |R|)).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "kirchhoff/closed_form.hpp"
+#include "kirchhoff/ivp.hpp"
+#include "kirchhoff/shooting.hpp"
+
+namespace kirchhoff {
+namespace {
+
+RodParameters<double> random_parameters(std::mt19937& g) {
+  std::uniform_real_distribution<double> u(-1, 1), pos(0, 1);
+  RodParameters<double> p;
+  p.twist_ratio = 0.5 + pos(g);
+  p.F = pos(g) * pos(g) * 2;
+  p.Mz = u(g);
+  p.M3 = u(g);
+  p.P = u(g);
+  p.z0 = u(g);
+  p.alpha0 = 3 * u(g);
+  p.gamma0 = 3 * u(g);
+  return p;
+}
+
+template <class T>
+RodIvpState<T> ivp_start(const RodState<T>& s0) {
+  return RodIvpState<T>{Vec3<T>::Zero(), s0.d1, s0.d2, s0.d3, s0.M};
+}
+
+/// Largest difference over the frame, moment, body curvature and position (relative to
+/// max(1, |R|)) between a closed-form state and an integrated one.
+template <class T>
+double state_difference(const RodState<T>& cf, const RodIvpState<T>& y, const T& b) {
+  using std::abs;
+  double e = 0;
+  const auto upd = [&](const Vec3<T>& a, const Vec3<T>& c, const T& scale) {
+    e = std::max(e, to_double(T((a - c).norm() / scale)));
+  };
+  upd(cf.d1, y.d1, T(1));
+  upd(cf.d2, y.d2, T(1));
+  upd(cf.d3, y.d3, T(1));
+  upd(cf.M, y.M, T(1));
+  const Vec3<T> kappa(y.M.dot(y.d1), y.M.dot(y.d2), y.M.dot(y.d3) / b);
+  upd(cf.kappa, kappa, T(1));
+  upd(cf.R, y.R, std::max<T>(T(1), T(y.R.norm())));
+  e = std::max(e, to_double(T(abs(cf.z - y.d3[2]))));
+  return e;
+}
+
+/// The closed form and rk8pd at rel. tolerance 1e-13 agree to 1e-9 over s in [0, L] at 1000
+/// random parameter sets (rk8pd's global error at L <= 20 is below that).
+TEST(ClosedForm, AgreesWithRk8pdAtRandomParameters) {
+  std::mt19937 g(20261213);
+  std::uniform_real_distribution<double> length(1, 20);
+  double worst = 0;
+  for (int i = 0; i < 1000; ++i) {
+    const RodParameters<double> p = random_parameters(g);
+    const ClosedFormRod<double> rod(p);
+    const double L = length(g);
+    const std::vector<double> s{L / 4, L / 2, L};
+    Rk8pdOptions o;
+    o.rel_tol = 1e-13;
+    o.abs_tol = 1e-15;
+    const auto ys = integrate_rk8pd(ivp_start(rod.state(0.0)), Vec3<double>(0, 0, p.F), p.twist_ratio, s, o);
+    for (std::size_t k = 0; k < s.size(); ++k) {
+      const double e = state_difference(rod.state(s[k]), ys[k], p.twist_ratio);
+      worst = std::max(worst, e);
+      ASSERT_LT(e, 1e-9) << "set " << i << " F=" << p.F << " Mz=" << p.Mz << " M3=" << p.M3 << " P=" << p.P
+                         << " z0=" << p.z0 << " s=" << s[k];
+    }
+  }
+  RecordProperty("worst_difference", std::to_string(worst));
+}
+
+/// The initial state is the one the parameters describe: z0, d3(0), M3 = M.d3, Mz = M.Z,
+/// beta'(0) = P from z' = (kappa x d3).Z = -sin(beta0) P, and the angles alpha0, gamma0.
+TEST(ClosedForm, InitialStateMatchesParameters) {
+  std::mt19937 g(7);
+  for (int i = 0; i < 200; ++i) {
+    const RodParameters<double> p = random_parameters(g);
+    const ClosedFormRod<double> rod(p);
+    const RodState<double> s0 = rod.state(0.0);
+    const double sb = std::sqrt(1 - p.z0 * p.z0);
+    EXPECT_NEAR(s0.z, p.z0, 1e-15);
+    EXPECT_NEAR((s0.d3 - Vec3<double>(sb * std::cos(p.alpha0), sb * std::sin(p.alpha0), p.z0)).norm(), 0, 1e-14);
+    EXPECT_NEAR(s0.M.dot(s0.d3), p.M3, 1e-14);
+    EXPECT_NEAR(s0.M[2], p.Mz, 1e-14);
+    const Vec3<double> kappa = s0.kappa[0] * s0.d1 + s0.kappa[1] * s0.d2 + s0.kappa[2] * s0.d3;
+    EXPECT_NEAR(kappa.cross(s0.d3)[2], -sb * p.P, 1e-13);
+    EXPECT_NEAR(std::remainder(s0.alpha - p.alpha0, 2 * M_PI), 0, 1e-15);
+    EXPECT_NEAR(std::remainder(s0.gamma - p.gamma0, 2 * M_PI), 0, 1e-15);
+    EXPECT_NEAR(rod.energy(), s0.M.dot(kappa) / 2 + p.F * p.z0, 1e-13 * (1 + std::abs(rod.energy())));
+  }
+}
+
+/// Invariants along the closed form: orthonormal frame, M3, Mz, H constant, M = k1 d1 + k2 d2 + b k3 d3.
+TEST(ClosedForm, InvariantsAlongTheRod) {
+  std::mt19937 g(11);
+  for (int i = 0; i < 100; ++i) {
+    const RodParameters<double> p = random_parameters(g);
+    const ClosedFormRod<double> rod(p);
+    for (double s = 0; s <= 30; s += 1.7) {
+      const RodState<double> st = rod.state(s);
+      Mat3<double> D;
+      D << st.d1, st.d2, st.d3;
+      EXPECT_LT((D.transpose() * D - Mat3<double>::Identity()).norm(), 1e-14);
+      EXPECT_NEAR(st.M.dot(st.d3), p.M3, 1e-13);
+      EXPECT_NEAR(st.M[2], p.Mz, 1e-13);
+      const Vec3<double> kappa = st.kappa[0] * st.d1 + st.kappa[1] * st.d2 + st.kappa[2] * st.d3;
+      EXPECT_NEAR(st.M.dot(kappa) / 2 + p.F * st.z, rod.energy(), 1e-13 * (1 + std::abs(rod.energy())));
+      EXPECT_NEAR(st.kappa[2], p.M3 / p.twist_ratio, 1e-15);
+    }
+  }
+}
+
+/// d_i' = kappa x d_i, M' = F x d3, R' = d3 at 256 bits by a central difference with h = 1e-40
+/// (truncation h^2 ~ 1e-80, rounding eps/h ~ 1e-37).
+TEST(ClosedForm, FrameEquationsHoldAt256Bits) {
+  MpfrPrecisionGuard guard(256);
+  std::mt19937 g(5);
+  for (int i = 0; i < 10; ++i) {
+    const RodParameters<double> pd = random_parameters(g);
+    const RodParameters<Mpfr> p{Mpfr(pd.twist_ratio), Mpfr(pd.F), Mpfr(pd.Mz), Mpfr(pd.M3), Mpfr(pd.P),
+                                Mpfr(pd.z0), Mpfr(pd.alpha0), Mpfr(pd.gamma0)};
+    const ClosedFormRod<Mpfr> rod(p);
+    const Mpfr s(7.3), h("1e-40");
+    const RodState<Mpfr> a = rod.state(s - h), b = rod.state(s + h), c = rod.state(s);
+    const Vec3<Mpfr> kappa = c.kappa[0] * c.d1 + c.kappa[1] * c.d2 + c.kappa[2] * c.d3;
+    const Vec3<Mpfr> F(Mpfr(0), Mpfr(0), p.F);
+    const auto err = [&](const Vec3<Mpfr>& num, const Vec3<Mpfr>& ana) {
+      return to_double(Mpfr((num / (2 * h) - ana).norm()));
+    };
+    EXPECT_LT(err(b.d1 - a.d1, kappa.cross(c.d1)), 1e-35);
+    EXPECT_LT(err(b.d2 - a.d2, kappa.cross(c.d2)), 1e-35);
+    EXPECT_LT(err(b.d3 - a.d3, kappa.cross(c.d3)), 1e-35);
+    EXPECT_LT(err(b.M - a.M, F.cross(c.d3)), 1e-35);
+    EXPECT_LT(err(b.R - a.R, c.d3), 1e-35);
+  }
+}
+
+/// alpha, gamma exactly (through Pi) and by quadrature of eqns 13, 14; R exactly and by
+/// quadrature of d3. Long double, so that the quadrature is an independent check at 1e-15.
+TEST(ClosedForm, QuadratureAndExactFormsAgree) {
+  std::mt19937 g(3);
+  for (int i = 0; i < 100; ++i) {
+    const RodParameters<double> pd = random_parameters(g);
+    const RodParameters<long double> p{pd.twist_ratio, pd.F, pd.Mz, pd.M3, pd.P, pd.z0, pd.alpha0, pd.gamma0};
+    const ClosedFormRod<long double> rod(p);
+    const long double s = 12.5L;
+    const RodState<long double> st = rod.state(s);
+    EXPECT_NEAR(static_cast<double>(st.alpha - rod.alpha_by_quadrature(s)), 0, 1e-15) << i;
+    EXPECT_NEAR(static_cast<double>(st.gamma - rod.gamma_by_quadrature(s)), 0, 1e-15) << i;
+    EXPECT_LT(static_cast<double>((st.R - rod.position_by_quadrature(s)).norm() / std::max(1.0L, st.R.norm())), 1e-14) << i;
+  }
+}
+
+/// The hard cases of DESIGN.md against rk8pd: each is compared along the whole rod.
+struct HardCase {
+  const char* name;
+  RodParameters<double> p;
+  double length;
+  double tolerance;
+};
+
+class ClosedFormHardCase : public ::testing::TestWithParam<HardCase> {};
+
+TEST_P(ClosedFormHardCase, AgreesWithRk8pd) {
+  const HardCase& c = GetParam();
+  const ClosedFormRod<double> rod(c.p);
+  std::vector<double> s;
+  for (int k = 1; k <= 40; ++k) s.push_back(c.length * k / 40);
+  Rk8pdOptions o;
+  o.rel_tol = 1e-13;
+  o.abs_tol = 1e-15;
+  const auto ys = integrate_rk8pd(ivp_start(rod.state(0.0)), Vec3<double>(0, 0, c.p.F), c.p.twist_ratio, s, o);
+  double worst = 0;
+  for (std::size_t k = 0; k < s.size(); ++k) worst = std::max(worst, state_difference(rod.state(s[k]), ys[k], c.p.twist_ratio));
+  EXPECT_LT(worst, c.tolerance) << c.name << ": m1 = " << rod.roots().m1 << ", 1 - z2 = " << rod.roots().one_minus_z2
+                                << ", 1 + z1 = " << rod.roots().one_plus_z1;
+}
+
+// Separatrix: Mz = M3 and (P^2 + M3^2)/2 = F at z0 = 0 puts z2 = z3 = 1 (k = 1) up to rounding.
+// There the flow itself amplifies any difference like exp(lambda s) (lambda ~ 0.7; ~300 at L = 8),
+// and the near-double root pair z2, z3 carries a relative error eps/m1 ~ 1e-8 (the cubic's own
+// conditioning at m1 ~ 1e-8): together ~1e-6, which is what is asserted.
+const double kSepF = 0.5, kSepM3 = 0.3;
+const double kSepP = std::sqrt(2 * kSepF - kSepM3 * kSepM3);
+
+INSTANTIATE_TEST_SUITE_P(
+    HardCases, ClosedFormHardCase,
+    ::testing::Values(
+        HardCase{"paper example (m1 ~ 1e-2)", {0.8, 0.1047394998, -0.2618487496, -0.2583, -0.374, 0.0, 0, 0}, 10, 1e-10},
+        HardCase{"near separatrix, k -> 1", {0.8, kSepF, kSepM3, kSepM3, kSepP * (1 + 1e-9), 0.0, 0.2, 0.1}, 8, 1e-6},
+        HardCase{"separatrix to rounding", {0.8, kSepF, kSepM3, kSepM3, kSepP, 0.0, 0.2, 0.1}, 8, 1e-6},
+        HardCase{"z2 -> 1, Mz = M3 (removable pole)", {0.7, 0.4, 0.5, 0.5, 0.3, 0.2, 0.1, 0.3}, 25, 1e-10},
+        HardCase{"z1 -> -1, Mz = -M3 (removable pole)", {0.7, 0.4, 0.5, -0.5, 0.3, -0.2, 0.1, 0.3}, 25, 1e-10},
+        HardCase{"near the pole z = 1, Mz - M3 = 1e-6", {0.9, 0.6, 0.400001, 0.4, 0.7, 0.5, 0, 0}, 25, 1e-9},
+        HardCase{"near the pole z = -1, Mz + M3 = 1e-6", {0.9, 0.6, -0.399999, 0.4, 0.7, -0.5, 0, 0}, 25, 1e-9},
+        HardCase{"turning point z0 = z2 (P = 0)", {0.8, 0.3, 0.2, -0.4, 0.0, 0.6, 0.5, -0.5}, 20, 1e-10},
+        HardCase{"helix (roots nearly coincide)", {0.8, 0.25, 0.2, 0.5, 1e-9, 0.3, 0, 0}, 20, 1e-9},
+        HardCase{"weak force F = 1e-6", {0.8, 1e-6, 0.3, 0.2, 0.5, 0.1, 0, 0}, 15, 1e-8},
+        HardCase{"pure moment F = 0", {0.8, 0.0, 0.3, 0.2, 0.5, 0.1, 0.4, 0.2}, 15, 1e-10},
+        HardCase{"d3 along F, z0 = 1", {0.8, 0.3, 0.4, 0.4, 0.6, 1.0, 0.2, 0.3}, 15, 1e-10},
+        HardCase{"long rod, 100 periods", {0.8, 0.5, 0.1, 0.2, 0.9, 0.0, 0, 0}, 400, 1e-8}),
+    [](const ::testing::TestParamInfo<HardCase>& info) { return "case" + std::to_string(info.index); });
+
+/// Double against MPFR 256 at the random set: LRE >= 13 for every output on well-conditioned
+/// sets (m1 >= 1e-3; 1 - z2, 1 + z1 >= 1e-2, away from the spikes of alpha near the poles;
+/// L <= 20, F >= 0.05); R across Z is (M(0) - M(s))/F and is
+/// measured against its condition number |M|/(F |R|).
+TEST(ClosedForm, DoubleAgreesWithMpfr256) {
+  MpfrPrecisionGuard guard(256);
+  std::mt19937 g(99);
+  int compared = 0;
+  for (int i = 0; i < 300; ++i) {
+    const RodParameters<double> pd = random_parameters(g);
+    const ClosedFormRod<double> rd(pd);
+    const CubicRoots<double>& r = rd.roots();
+    if (r.m1 < 1e-3 || r.one_minus_z2 < 1e-2 || r.one_plus_z1 < 1e-2 || pd.F < 0.05) continue;
+    const RodParameters<Mpfr> pm{Mpfr(pd.twist_ratio), Mpfr(pd.F), Mpfr(pd.Mz), Mpfr(pd.M3), Mpfr(pd.P),
+                                 Mpfr(pd.z0), Mpfr(pd.alpha0), Mpfr(pd.gamma0)};
+    const ClosedFormRod<Mpfr> rm(pm);
+    for (double s : {3.0, 11.0, 20.0}) {
+      const RodState<double> a = rd.state(s);
+      const RodState<Mpfr> b = rm.state(Mpfr(s));
+      double e = 0;
+      const auto upd = [&](const Vec3<double>& x, const Vec3<Mpfr>& y, double scale) {
+        for (int k = 0; k < 3; ++k) e = std::max(e, std::abs(x[k] - to_double(y[k])) / scale);
+      };
+      upd(a.d1, b.d1, 1);
+      upd(a.d2, b.d2, 1);
+      upd(a.d3, b.d3, 1);
+      upd(a.M, b.M, 1);
+      upd(a.kappa, b.kappa, 1);
+      // R across Z is (M(s) - M(0))/F: its condition number is |M|/(F |R|).
+      upd(a.R, b.R, std::max(1.0, a.R.norm()) * std::max(1.0, a.M.norm() / (pd.F * std::max(1.0, a.R.norm()))));
+      e = std::max({e, std::abs(a.alpha - to_double(b.alpha)) / std::max(1.0, std::abs(a.alpha)),
+                    std::abs(a.gamma - to_double(b.gamma)) / std::max(1.0, std::abs(a.gamma)),
+                    std::abs(a.z - to_double(b.z))});
+      EXPECT_GE(-std::log10(std::max(e, 1e-300)), 13.0) << "set " << i << " s " << s;
+    }
+    ++compared;
+  }
+  EXPECT_GT(compared, 100);
+}
+
+/// MPFR at p bits against 2p bits: >= p - 20 bits (p = 128, 256, 1024).
+TEST(ClosedForm, MpfrPrecisionAgreesWithTwicePrecision) {
+  for (int bits : {128, 256, 1024}) {
+    std::vector<Mpfr> low;
+    const auto run = [&](int b) {
+      MpfrPrecisionGuard guard(b);
+      const RodParameters<Mpfr> p{Mpfr("0.8"), Mpfr("0.1047394998"), Mpfr("-0.2618487496"), Mpfr("-0.2583"),
+                                  Mpfr("-0.374"), Mpfr(0), Mpfr(0), Mpfr(0)};
+      const RodState<Mpfr> st = ClosedFormRod<Mpfr>(p).state(Mpfr(10));
+      return std::vector<Mpfr>{st.alpha, st.gamma, st.z, st.R[0], st.R[1], st.R[2], st.M[0], st.M[1], st.d1[0], st.d2[2]};
+    };
+    low = run(bits);
+    const std::vector<Mpfr> high = run(2 * bits);
+    MpfrPrecisionGuard guard(2 * bits);
+    for (std::size_t k = 0; k < low.size(); ++k) {
+      const Mpfr diff = abs(Mpfr(low[k]) - high[k]) / std::max<Mpfr>(Mpfr(1), abs(high[k]));
+      const double lost_bits = diff == 0 ? 0.0 : bits + to_double(Mpfr(log2(diff)));
+      EXPECT_LE(lost_bits, 20.0) << "p = " << bits << ", output " << k;
+    }
+  }
+}
+
+/// MPFR closed form against the MPFR Taylor integration at 256 bits: 1e-70.
+TEST(ClosedForm, AgreesWithTaylorIntegrationAt256Bits) {
+  MpfrPrecisionGuard guard(256);
+  const RodParameters<Mpfr> p{Mpfr("0.8"), Mpfr("0.1047394998"), Mpfr("-0.2618487496"), Mpfr("-0.2583"),
+                              Mpfr("-0.374"), Mpfr(0), Mpfr(0), Mpfr(0)};
+  const ClosedFormRod<Mpfr> rod(p);
+  TaylorIvp<Mpfr> ivp(Vec3<Mpfr>(Mpfr(0), Mpfr(0), p.F), p.twist_ratio);
+  const std::vector<Mpfr> s{Mpfr(2.5), Mpfr(5), Mpfr(10)};
+  const auto ys = ivp.integrate(ivp_start(rod.state(Mpfr(0))), s);
+  for (std::size_t k = 0; k < s.size(); ++k) EXPECT_LT(state_difference(rod.state(s[k]), ys[k], p.twist_ratio), 1e-70);
+}
+
+TEST(ClosedForm, BadParametersNameTheField) {
+  const RodParameters<double> good{0.8, 0.1, -0.26, -0.25, -0.37, 0.0, 0, 0};
+  const auto field_of = [](RodParameters<double> p) {
+    try {
+      ClosedFormRod<double> rod(p);
+    } catch (const InvalidInput& e) {
+      return e.field();
+    }
+    return std::string("none");
+  };
+  auto p = good;
+  p.twist_ratio = 0;
+  EXPECT_EQ(field_of(p), "twist_ratio");
+  p = good;
+  p.F = -1;
+  EXPECT_EQ(field_of(p), "F");
+  p = good;
+  p.z0 = 1.5;
+  EXPECT_EQ(field_of(p), "z0");
+  p = good;
+  p.M3 = std::nan("");
+  EXPECT_EQ(field_of(p), "M3");
+  p = good;
+  p.P = INFINITY;
+  EXPECT_EQ(field_of(p), "P");
+  p = good;
+  p.z0 = 1;  // d3 along Z needs Mz = M3
+  EXPECT_EQ(field_of(p), "Mz");
+  EXPECT_THROW(ClosedFormRod<double>(good).state(std::nan("")), InvalidInput);
+}
+
+}  // namespace
+}  // namespace kirchhoff
