@@ -1,1 +1,7 @@
 find_package(benchmark REQUIRED)
+
+# The benchmark cases live in src/bench_cases.cpp (target kirchhoff_bench_cases), shared with
+# `kirchhoff bench`.
+add_executable(kirchhoff_bench kirchhoff_bench.cpp)
+target_link_libraries(kirchhoff_bench PRIVATE kirchhoff_bench_cases)
+target_compile_options(kirchhoff_bench PRIVATE ${KIRCHHOFF_WARNINGS})

@@ -1,1 +1,60 @@
-int main() { return 0; }
+// kirchhoff: static Kirchhoff rods by Shu & Weber's symbolic-numeric method.
+// The contract of the command line is ../shared/PROBLEM_FORMAT.md.
+#include <array>
+#include <iostream>
+#include <new>
+#include <vector>
+
+#include "cli/cli_support.hpp"
+#include "cli/commands.hpp"
+
+namespace {
+
+/// Every subcommand, in the order of `kirchhoff --help`.
+constexpr std::array<kirchhoff::cli::CommandRegistration, 6> kCommands{
+    kirchhoff::cli::add_solve_command_placeholder,
+    kirchhoff::cli::add_eval_command,
+    kirchhoff::cli::add_paper_command_placeholder,
+    kirchhoff::cli::add_basin_command_placeholder,
+    kirchhoff::cli::add_precision_command_placeholder,
+    kirchhoff::cli::add_bench_command,
+};
+
+int run(int argc, char** argv) {
+  using namespace kirchhoff::cli;
+  CLI::App app{"kirchhoff: static Kirchhoff rods in closed form (Shu & Weber) and their boundary-value problems",
+               "kirchhoff"};
+  app.require_subcommand(1);
+  std::vector<Command> commands;
+  for (CommandRegistration add : kCommands) commands.push_back(add(app));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& help) {
+    return app.exit(help);
+  } catch (const CLI::CallForAllHelp& help) {
+    return app.exit(help);
+  } catch (const CLI::ParseError& error) {
+    if (error.get_exit_code() == 0) return app.exit(error);  // --version and the like
+    report_error(error.what());
+    return kExitBadInput;
+  }
+  for (const Command& command : commands)
+    if (command.app->parsed()) return command.run();
+  report_error("no command given (see kirchhoff --help)");
+  return kExitBadInput;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::bad_alloc&) {
+    kirchhoff::cli::report_error("out of memory");
+  } catch (const std::exception& error) {
+    kirchhoff::cli::report_error(std::string("failed: ") + error.what());
+  } catch (...) {
+    kirchhoff::cli::report_error("failed with an unknown error");
+  }
+  return kirchhoff::cli::kExitNotConverged;
+}

@@ -1,0 +1,85 @@
+#pragma once
+/// Conversions between a `Decimal` (a number as written in a problem file) and the scalar types
+/// of scalar.hpp, so that a run at any precision receives and reports every digit.
+///
+/// to_scalar<T>: double and long double are read from the text with std::from_chars (correctly
+/// rounded, independent of the locale); Binary128 through quadmath's strtoflt128; Mpfr through
+/// mpfr_set_str at the current default precision (set it first, e.g. with MpfrPrecisionGuard);
+/// ceres::Jet gets the double value with a zero derivative part. A Decimal without text (built
+/// from a double) converts from its double value.
+///
+/// to_decimal_string<T>: double, long double: the shortest text that reads back exactly;
+/// Binary128: 36 significant digits (max_digits10); Mpfr: digits10 of the number's precision + 2.
+
+#include <array>
+#include <charconv>
+#include <ios>
+#include <limits>
+#include <string>
+#include <type_traits>
+
+#include "kirchhoff/problem.hpp"
+#include "kirchhoff/scalar.hpp"
+
+namespace kirchhoff {
+
+namespace detail {
+
+/// The text without a leading '+', which std::from_chars does not accept.
+inline const char* skip_plus_sign(const std::string& text) {
+  return (!text.empty() && text.front() == '+') ? text.c_str() + 1 : text.c_str();
+}
+
+template <class T>
+T from_chars_or_value(const Decimal& d) {
+  if (d.text.empty()) return static_cast<T>(d.value);
+  T result{};
+  const char* first = skip_plus_sign(d.text);
+  const auto [ptr, ec] = std::from_chars(first, d.text.c_str() + d.text.size(), result);
+  // Out of range or unparsable text: the double value is the best the Decimal knows.
+  if (ec != std::errc() || ptr != d.text.c_str() + d.text.size()) return static_cast<T>(d.value);
+  return result;
+}
+
+template <class T>
+std::string shortest_to_chars(const T& x) {
+  std::array<char, 128> buffer{};
+  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), x);
+  return std::string(buffer.data(), result.ptr);
+}
+
+}  // namespace detail
+
+/// The number `d` in the scalar type T, from its decimal text (see the file comment).
+template <class T>
+T to_scalar(const Decimal& d) {
+  if constexpr (std::is_floating_point_v<T>) {
+    return detail::from_chars_or_value<T>(d);
+  } else if constexpr (IsJet<T>::value) {
+    return T(detail::from_chars_or_value<double>(d));
+  } else if constexpr (std::is_constructible_v<T, const char*>) {
+    if (d.text.empty()) return T(d.value);
+    return T(detail::skip_plus_sign(d.text));
+  } else {
+    return T(d.value);
+  }
+}
+
+/// Decimal text of `x` with every digit its precision holds (see the file comment).
+template <class T>
+std::string to_decimal_string(const T& x) {
+  if constexpr (std::is_floating_point_v<T>) {
+    return detail::shortest_to_chars(x);
+  } else if constexpr (IsJet<T>::value) {
+    return detail::shortest_to_chars(x.a);
+  } else if constexpr (std::is_same_v<T, Binary128>) {
+    // In scientific format Boost counts the digits after the point.
+    return x.str(std::numeric_limits<Binary128>::max_digits10 - 1, std::ios_base::scientific);
+  } else if constexpr (std::is_same_v<T, Mpfr>) {
+    return x.str(static_cast<std::streamsize>(x.precision()) + 1, std::ios_base::scientific);
+  } else {
+    return x.str();
+  }
+}
+
+}  // namespace kirchhoff

@@ -1,0 +1,28 @@
+// Result documents that do not depend on the scalar type, and printing.
+#include "io/result_json.hpp"
+
+#include <ostream>
+
+namespace kirchhoff::io {
+
+nlohmann::ordered_json failure_json(const std::string& message, const std::string& field) {
+  nlohmann::ordered_json result{{"status", "failed"}, {"error", message}};
+  if (!field.empty()) result["field"] = field;
+  return result;
+}
+
+nlohmann::ordered_json bench_result_json(const std::vector<BenchmarkMedian>& medians) {
+  nlohmann::ordered_json benchmarks = nlohmann::ordered_json::array();
+  for (const BenchmarkMedian& median : medians) {
+    if (!std::isfinite(median.median_ns)) throw NonFiniteResult("median of " + median.name);
+    benchmarks.push_back(
+        {{"name", median.name}, {"median_ns", median.median_ns}, {"repetitions", median.repetitions}});
+  }
+  return {{"benchmarks", benchmarks}};
+}
+
+void print_json(std::ostream& out, const nlohmann::ordered_json& document) {
+  out << document.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) << '\n';
+}
+
+}  // namespace kirchhoff::io

@@ -1,0 +1,378 @@
+// Problem files in, results out: parsing, validation naming the field, every digit reaching
+// MPFR, round-trip printing, and the program's exit status and message on bad input.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "io/problem_io.hpp"
+#include "io/result_json.hpp"
+#include "kirchhoff/decimal.hpp"
+
+namespace kirchhoff {
+namespace {
+
+using nlohmann::json;
+
+const json kPaperProblem = json::parse(R"({
+  "kind": "clamped-loaded",
+  "rod":   { "length": 10.0, "young_modulus": 3.89e10, "poisson_ratio": 0.25, "radius": 0.005 },
+  "left":  { "position": [0, 0, 0], "d1": [0, 0, 1], "d2": [1, 0, 0] },
+  "right": { "force": [0, 0, -2.0], "moment": [0, 0, 5.0] },
+  "start": { "M3": -2.0, "P": -2.0 },
+  "solver": { "stages": ["simplex", "ceres"], "precision_bits": 53, "tolerance": 1e-14,
+              "max_evaluations": 5000 }
+})");
+
+const json kClosedForm = json::parse(R"({
+  "kind": "closed-form",
+  "rod": { "length": 10.0, "twist_ratio": 0.8 },
+  "integrals": { "F": 0.1047394998, "Mz": -0.2618487496, "M3": "-0.25833185360379495392210685859", "P": -0.374 },
+  "initial": { "z0": 0.0, "alpha0": 0.0, "gamma0": 0.0 },
+  "s": [0.0, 2.5, 5.0, 10.0]
+})");
+
+/// The document with the member at `pointer` replaced (or removed when `value` is discarded).
+json with(json document, const std::string& pointer, const json& value) {
+  if (value.is_discarded())
+    document[json::json_pointer(pointer).parent_pointer()].erase(json::json_pointer(pointer).back());
+  else
+    document[json::json_pointer(pointer)] = value;
+  return document;
+}
+const json kRemoved = json(json::value_t::discarded);
+
+/// The field an InvalidInput names, or "(no error)".
+template <class Parse>
+std::string rejected_field(Parse&& parse) {
+  try {
+    parse();
+  } catch (const InvalidInput& error) {
+    return error.field();
+  }
+  return "(no error)";
+}
+std::string problem_field(const std::string& text) {
+  return rejected_field([&] { io::parse_problem_text(text); });
+}
+std::string closed_form_field(const std::string& text) {
+  return rejected_field([&] { io::parse_closed_form_text(text); });
+}
+
+TEST(ProblemIo, ParsesThePaperProblemKeepingNumberTexts) {
+  const std::string text = R"({"kind": "clamped-loaded",
+    "rod": {"length": 10.0, "young_modulus": 3.89e10, "poisson_ratio": "0.25", "radius": 5e-3},
+    "left": {"position": [0, 0, 0], "d1": [0, 0, 1], "d2": [1, 0, 0]},
+    "right": {"force": [0, 0, -2.0], "moment": [0, 0, 5.0]}, "start": {"M3": -2.0, "P": -2.0}})";
+  const ProblemSpec problem = io::parse_problem_text(text);
+  EXPECT_EQ(problem.kind, ProblemKind::ClampedLoaded);
+  ASSERT_TRUE(problem.rod.physical());
+  EXPECT_EQ(problem.rod.length.text, "10.0");
+  EXPECT_EQ(problem.rod.young_modulus->text, "3.89e10");
+  EXPECT_EQ(problem.rod.young_modulus->value, 3.89e10);
+  EXPECT_EQ(problem.rod.poisson_ratio->text, "0.25");
+  EXPECT_EQ(problem.rod.radius->text, "5e-3");
+  EXPECT_EQ(problem.left_d1[2].text, "1");
+  ASSERT_TRUE(problem.right_force.has_value());
+  EXPECT_EQ((*problem.right_force)[2].value, -2.0);
+  EXPECT_EQ(problem.start.at("P").text, "-2.0");
+  EXPECT_EQ(problem.solver.stages, (std::vector<std::string>{"simplex", "ceres"}));  // default
+  EXPECT_EQ(problem.solver.precision_bits, 53);
+
+  const ProblemSpec full = io::parse_problem_text(kPaperProblem.dump());
+  EXPECT_EQ(full.solver.tolerance, 1e-14);
+  EXPECT_EQ(full.solver.max_evaluations, 5000);
+}
+
+TEST(ProblemIo, ParsesOtherKinds) {
+  json position = with(kPaperProblem, "/kind", "clamped-position");
+  position = with(position, "/right", {{"position", {1, 2, 3}}});
+  position["tension"] = "0.5";
+  position["start"] = {{"Mz", 1}, {"M3", 0}, {"beta0", 0.5}, {"P", 0}};
+  const ProblemSpec problem = io::parse_problem_text(position.dump());
+  EXPECT_EQ(problem.kind, ProblemKind::ClampedPosition);
+  EXPECT_EQ(problem.tension->text, "0.5");
+  EXPECT_EQ(problem.start.size(), 4u);
+  EXPECT_EQ(problem_field(with(position, "/tension", kRemoved).dump()), "tension");
+  EXPECT_EQ(problem_field(with(position, "/start/Q", 1).dump()), "start.Q");
+
+  json clamped = with(kPaperProblem, "/kind", "clamped-clamped");
+  clamped = with(clamped, "/right", {{"position", {1, 2, 3}}, {"d1", {1, 0, 0}}, {"d2", {0, 0, 1}}});
+  EXPECT_EQ(io::parse_problem_text(clamped.dump()).right_d2->at(2).value, 1.0);
+  EXPECT_EQ(problem_field(with(clamped, "/right/d2", {1, 0, 0}).dump()), "right.d2");
+}
+
+TEST(ProblemIo, ParsesAClosedFormFileWithEveryDigit) {
+  const ClosedFormSpec spec = io::parse_closed_form_text(kClosedForm.dump());
+  EXPECT_EQ(spec.M3.text, "-0.25833185360379495392210685859");
+  EXPECT_EQ(spec.F.text, "0.1047394998");
+  ASSERT_EQ(spec.s.size(), 4u);
+  EXPECT_EQ(spec.s[1].value, 2.5);
+  EXPECT_EQ(spec.precision_bits, 53);
+  EXPECT_EQ(io::parse_closed_form_text(with(kClosedForm, "/solver", {{"precision_bits", 256}}).dump()).precision_bits,
+            256);
+  const RodParameters<double> parameters = io::rod_parameters<double>(spec);
+  EXPECT_EQ(parameters.twist_ratio, 0.8);
+  EXPECT_EQ(parameters.M3, -0.25833185360379495392210685859);
+}
+
+TEST(ProblemIo, EveryDefectNamesItsField) {
+  const std::string problem = kPaperProblem.dump();
+  EXPECT_EQ(problem_field(problem), "(no error)");
+  EXPECT_EQ(problem_field("{ not json"), "file");
+  EXPECT_EQ(problem_field(""), "file");
+  EXPECT_EQ(problem_field("[1, 2]"), "file");
+  EXPECT_EQ(problem_field(problem + "x"), "file");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/kind", kRemoved).dump()), "kind");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/kind", "clamped-floating").dump()), "kind");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/kind", 3).dump()), "kind");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/kind", "closed-form").dump()), "kind");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/lenght", 1).dump()), "lenght");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/rod", 10).dump()), "rod");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/rod/length", -1).dump()), "rod.length");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/rod/length", 0).dump()), "rod.length");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/rod/length", kRemoved).dump()), "rod.length");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/rod/length", "ten").dump()), "rod.length");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/rod/length", "inf").dump()), "rod.length");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/rod/length", "nan").dump()), "rod.length");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/rod/length", "1e400").dump()), "rod.length");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/rod/length", " 1").dump()), "rod.length");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/rod/length", "0x10").dump()), "rod.length");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/rod/length", true).dump()), "rod.length");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/rod/length", nullptr).dump()), "rod.length");
+  EXPECT_EQ(problem_field(R"({"kind": "clamped-loaded", "rod": {"length": 1e999}})"), "rod.length");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/rod/lenght", 1).dump()), "rod.lenght");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/rod/young_modulus", 0).dump()), "rod.young_modulus");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/rod/radius", -0.005).dump()), "rod.radius");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/rod/radius", kRemoved).dump()), "rod.radius");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/rod/poisson_ratio", 0.6).dump()), "rod.poisson_ratio");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/rod/poisson_ratio", -1).dump()), "rod.poisson_ratio");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/rod/poisson_ratio", 0.5).dump()), "(no error)");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/rod/twist_ratio", 0.8).dump()), "rod");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/rod", {{"length", 1}}).dump()), "rod");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/rod", {{"length", 1}, {"twist_ratio", 0}}).dump()),
+            "rod.twist_ratio");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/left/d1", {0, 0, 2}).dump()), "left.d1");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/left/d1", {0, 0, 1 + 1e-11}).dump()), "left.d1");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/left/d1", {0, 0, 1 + 1e-13}).dump()), "(no error)");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/left/d2", {0, 0, 1}).dump()), "left.d2");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/left/d2", {1, 0, 1e-11}).dump()), "left.d2");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/left/d2", {1, 0}).dump()), "left.d2");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/left/d1", {0, "x", 1}).dump()), "left.d1[1]");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/left/position", kRemoved).dump()), "left.position");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/right/force", kRemoved).dump()), "right.force");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/right/position", {0, 0, 1}).dump()), "right.position");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/start/M3", "x").dump()), "start.M3");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/start", kRemoved).dump()), "(no error)");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/solver/precision_bits", 23).dump()), "solver.precision_bits");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/solver/precision_bits", 100001).dump()), "solver.precision_bits");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/solver/precision_bits", 53.5).dump()), "solver.precision_bits");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/solver/precision_bits", 1e12).dump()), "solver.precision_bits");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/solver/tolerance", 0).dump()), "solver.tolerance");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/solver/max_evaluations", 0).dump()), "solver.max_evaluations");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/solver/stages", {"simplex", "newton"}).dump()), "solver.stages[1]");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/solver/stages", {"ceres", "ceres"}).dump()), "solver.stages[1]");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/solver/stages", json::array()).dump()), "solver.stages");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/solver/stages", "ceres").dump()), "solver.stages");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/solver/threads", 4).dump()), "solver.threads");
+
+  EXPECT_EQ(closed_form_field(kClosedForm.dump()), "(no error)");
+  EXPECT_EQ(closed_form_field(problem), "kind");
+  EXPECT_EQ(closed_form_field(with(kClosedForm, "/integrals/F", -0.1).dump()), "integrals.F");
+  EXPECT_EQ(closed_form_field(with(kClosedForm, "/integrals/P", kRemoved).dump()), "integrals.P");
+  EXPECT_EQ(closed_form_field(with(kClosedForm, "/integrals/Mz", "--1").dump()), "integrals.Mz");
+  EXPECT_EQ(closed_form_field(with(kClosedForm, "/initial/z0", 1.5).dump()), "initial.z0");
+  EXPECT_EQ(closed_form_field(with(kClosedForm, "/initial/alpha0", kRemoved).dump()), "(no error)");
+  EXPECT_EQ(closed_form_field(with(kClosedForm, "/s", json::array()).dump()), "s");
+  EXPECT_EQ(closed_form_field(with(kClosedForm, "/s", {0, "x"}).dump()), "s[1]");
+  EXPECT_EQ(closed_form_field(R"({"kind": "closed-form", "s": [0, [1, 2], 1e999]})"), "s[2]");
+  EXPECT_EQ(closed_form_field(with(kClosedForm, "/solver", {{"precision_bits", 10}}).dump()),
+            "solver.precision_bits");
+  EXPECT_EQ(closed_form_field(with(kClosedForm, "/solver", {{"tolerance", 1e-10}}).dump()), "solver.tolerance");
+}
+
+TEST(ProblemIo, PhysicalRodScaling) {
+  const ProblemSpec problem = io::parse_problem_text(kPaperProblem.dump());
+  const double pi = boost::math::constants::pi<double>();
+  EXPECT_DOUBLE_EQ(io::bending_stiffness<double>(problem.rod), 3.89e10 * pi * std::pow(0.005, 4) / 4);
+  EXPECT_DOUBLE_EQ(io::twist_ratio<double>(problem.rod), 0.8);
+  const ClosedFormSpec scaled = io::parse_closed_form_text(kClosedForm.dump());
+  EXPECT_EQ(io::bending_stiffness<double>(scaled.rod), 1.0);
+  EXPECT_EQ(io::twist_ratio<double>(scaled.rod), 0.8);
+}
+
+TEST(Decimal, EveryDigitReachesMpfr) {
+  const std::string digits = "-0.25833185360379495392210685859123456789012345678901234567890123456789";
+  const Decimal d(digits, std::strtod(digits.c_str(), nullptr));
+  MpfrPrecisionGuard precision(256);
+  const Mpfr x = to_scalar<Mpfr>(d);
+  EXPECT_EQ(x, Mpfr(digits));
+  EXPECT_NE(x, Mpfr(d.value));
+  using std::abs;
+  EXPECT_LT(abs(x - Mpfr(digits)), Mpfr("1e-70"));
+  // The decimal string holds every digit: it reads back exactly.
+  EXPECT_EQ(Mpfr(to_decimal_string(x)), x);
+  // Binary128 and long double get more than double from the same text.
+  EXPECT_NE(to_scalar<Binary128>(d), Binary128(d.value));
+  EXPECT_EQ(Binary128(to_decimal_string(to_scalar<Binary128>(d))), to_scalar<Binary128>(d));
+  EXPECT_NE(to_scalar<long double>(d), static_cast<long double>(d.value));
+  EXPECT_EQ(to_scalar<double>(d), d.value);
+  EXPECT_EQ(to_scalar<double>(Decimal("+1.5", 1.5)), 1.5);
+  EXPECT_EQ(to_scalar<Mpfr>(Decimal("+1.5", 1.5)), Mpfr(1.5));
+  EXPECT_EQ(to_scalar<double>(Decimal(0.1)), 0.1);  // no text: the value
+}
+
+TEST(Decimal, NumbersPrintToRoundTrip) {
+  std::mt19937_64 random(20240601);
+  std::uniform_real_distribution<double> mantissa(-1, 1);
+  std::uniform_int_distribution<int> exponent(-300, 300);
+  for (int i = 0; i < 2000; ++i) {
+    const double x = std::ldexp(mantissa(random), exponent(random));
+    EXPECT_EQ(std::strtod(Decimal(x).text.c_str(), nullptr), x);
+    EXPECT_EQ(std::strtod(to_decimal_string(x).c_str(), nullptr), x);
+    EXPECT_EQ(to_scalar<double>(Decimal(to_decimal_string(x), x)), x);
+    const long double y = static_cast<long double>(x) / 3;
+    EXPECT_EQ(std::strtold(to_decimal_string(y).c_str(), nullptr), y);
+    const Binary128 z = Binary128(x) / 3;
+    EXPECT_EQ(Binary128(to_decimal_string(z)), z);
+    // Result JSON: a number printed and parsed back is the same double.
+    const auto printed = io::encode_number(x / 7, io::NumberForm::Json, "x").dump();
+    EXPECT_EQ(json::parse(printed).get<double>(), x / 7);
+  }
+  EXPECT_EQ(Decimal(0.1).text, "0.1");
+  EXPECT_EQ(Decimal(1e-300).text, "1e-300");
+}
+
+/// A state with every number zero (Eigen leaves vectors uninitialized).
+RodState<double> zero_state() {
+  RodState<double> state{0, 0, 0, 0, 0, Vec3<double>::Zero(), Vec3<double>::Zero(), Vec3<double>::Zero(),
+                         Vec3<double>::Zero(), Vec3<double>::Zero(), Vec3<double>::Zero()};
+  return state;
+}
+
+TEST(ResultJson, NothingNonFiniteIsWritten) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(io::encode_number(nan, io::NumberForm::Json, "z"), io::NonFiniteResult);
+  EXPECT_THROW(io::encode_number(inf, io::NumberForm::Decimal, "z"), io::NonFiniteResult);
+  MpfrPrecisionGuard precision(128);
+  // Finite in MPFR but not in double: it cannot be a JSON number.
+  EXPECT_THROW(io::encode_number(Mpfr("1e400"), io::NumberForm::Json, "z"), io::NonFiniteResult);
+  RodState<double> state = zero_state();
+  state.kappa = Vec3<double>(0, nan, 0);
+  try {
+    io::eval_result_json(std::vector<RodState<double>>{state}, 53);
+    FAIL() << "expected NonFiniteResult";
+  } catch (const io::NonFiniteResult& error) {
+    EXPECT_EQ(error.quantity(), "points[0].kappa");
+  }
+}
+
+TEST(ResultJson, DecimalPartAbove53Bits) {
+  RodState<double> state = zero_state();
+  state.s = 2.5;
+  state.d1 = Vec3<double>(1, 0, 0);
+  const auto at53 = io::eval_result_json(std::vector<RodState<double>>{state}, 53);
+  EXPECT_EQ(at53["status"], "ok");
+  EXPECT_FALSE(at53.contains("decimal"));
+  EXPECT_EQ(at53["points"][0]["s"], 2.5);
+  for (const char* key : {"s", "z", "alpha", "beta", "gamma", "kappa", "d1", "d2", "d3", "M", "R"})
+    EXPECT_TRUE(at53["points"][0].contains(key)) << key;
+  const auto at64 = io::eval_result_json(std::vector<RodState<double>>{state}, 64);
+  ASSERT_TRUE(at64.contains("decimal"));
+  EXPECT_EQ(at64["decimal"]["points"][0]["s"], "2.5");
+  EXPECT_EQ(at64["decimal"]["points"][0]["d1"][0], "1");
+}
+
+#ifdef KIRCHHOFF_PROGRAM
+/// The program run on files; exit status, standard output and the lines of standard error.
+struct ProgramRun {
+  int status = -1;
+  std::string out;
+  std::vector<std::string> error_lines;
+};
+
+class Program : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    directory_ = std::filesystem::temp_directory_path() /
+                 ("kirchhoff-test-io-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(directory_);
+  }
+  void TearDown() override { std::filesystem::remove_all(directory_); }
+
+  std::string write(const std::string& name, const std::string& text) const {
+    const auto path = directory_ / name;
+    std::ofstream(path) << text;
+    return path.string();
+  }
+
+  ProgramRun run(const std::string& arguments) const {
+    const auto out = directory_ / "stdout", err = directory_ / "stderr";
+    const std::string command = std::string("'") + KIRCHHOFF_PROGRAM + "' " + arguments + " >'" + out.string() +
+                                "' 2>'" + err.string() + "'";
+    const int raw = std::system(command.c_str());
+    ProgramRun result;
+    result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    std::ifstream out_file(out);
+    result.out.assign(std::istreambuf_iterator<char>(out_file), {});
+    std::ifstream err_file(err);
+    for (std::string line; std::getline(err_file, line);)
+      if (!line.empty()) result.error_lines.push_back(line);
+    return result;
+  }
+
+  /// Exit status 2 and one line on standard error that contains `field`.
+  void expect_bad_input(const std::string& arguments, const std::string& field) const {
+    const ProgramRun result = run(arguments);
+    EXPECT_EQ(result.status, 2) << arguments;
+    ASSERT_EQ(result.error_lines.size(), 1u) << arguments;
+    EXPECT_NE(result.error_lines[0].find(field), std::string::npos) << result.error_lines[0];
+  }
+
+  std::filesystem::path directory_;
+};
+
+TEST_F(Program, BadInputExitsTwoWithOneLineNamingTheField) {
+  expect_bad_input("eval " + write("garbage.json", "{ not json"), "file");
+  expect_bad_input("eval " + write("binary.json", std::string("\x00\xff\n{", 4)), "file");
+  expect_bad_input("eval " + directory_.string() + "/missing.json", "file");
+  expect_bad_input("eval " + directory_.string(), "file");
+  expect_bad_input("eval " + write("length.json", with(kClosedForm, "/rod/length", -1).dump()), "rod.length");
+  expect_bad_input("eval " + write("F.json", with(kClosedForm, "/integrals/F", "nan").dump()), "integrals.F");
+  expect_bad_input("eval " + write("kind.json", with(kClosedForm, "/kind", "a\nb").dump()), "kind");
+  expect_bad_input("eval " + write("ok.json", kClosedForm.dump()) + " --precision 10", "--precision");
+  expect_bad_input("eval " + write("ok.json", kClosedForm.dump()) + " --precision abc", "--precision");
+  expect_bad_input("eval " + write("ok.json", kClosedForm.dump()) + " --frobnicate", "--frobnicate");
+  expect_bad_input("eval", "FILE");
+  expect_bad_input("", "subcommand");
+  expect_bad_input("solve " + write("d1.json", with(kPaperProblem, "/left/d1", {0, 0, 2}).dump()), "left.d1");
+}
+
+TEST_F(Program, EvalPrintsOneJsonDocument) {
+  const std::string file = write("ok.json", kClosedForm.dump());
+  for (const char* precision : {"53", "64", "113", "256"}) {
+    const ProgramRun result = run("eval " + file + " --json --precision " + precision);
+    ASSERT_EQ(result.status, 0) << precision;
+    const json document = json::parse(result.out);
+    EXPECT_EQ(document["status"], "ok");
+    EXPECT_EQ(document["precision_bits"], std::stoi(precision));
+    EXPECT_EQ(document["points"].size(), 4u);
+    EXPECT_EQ(document.contains("decimal"), std::string(precision) != "53");
+    EXPECT_EQ(result.out.find("NaN"), std::string::npos);
+    EXPECT_EQ(result.out.find("null"), std::string::npos);
+  }
+  EXPECT_EQ(run("eval " + file).status, 0);  // the table
+}
+#endif
+
+}  // namespace
+}  // namespace kirchhoff
