@@ -1,6 +1,8 @@
 # The library: templated headers plus compiled parts (explicit instantiations, GSL/Ceres glue).
 add_library(kirchhoff_lib
   instantiations.cpp
+  solver.cpp
+  problem.cpp
   ivp_gsl.cpp
 )
 add_library(kirchhoff::kirchhoff ALIAS kirchhoff_lib)
@@ -16,15 +18,34 @@ target_compile_options(kirchhoff_lib PRIVATE ${KIRCHHOFF_WARNINGS})
 install(TARGETS kirchhoff_lib EXPORT kirchhoffTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 
+# Benchmark cases shared by `kirchhoff bench` and bench/kirchhoff_bench (internal).
+if(KIRCHHOFF_BUILD_CLI OR KIRCHHOFF_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_library(kirchhoff_bench_cases STATIC bench_cases.cpp)
+  target_include_directories(kirchhoff_bench_cases PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(kirchhoff_bench_cases PUBLIC kirchhoff::kirchhoff benchmark::benchmark)
+  target_compile_options(kirchhoff_bench_cases PRIVATE ${KIRCHHOFF_WARNINGS})
+endif()
+
 if(KIRCHHOFF_BUILD_CLI)
   find_package(nlohmann_json 3 REQUIRED)
   find_package(CLI11 REQUIRED)
+  # Problem files in, results out (internal: the CLI and tests/test_io).
+  add_library(kirchhoff_io STATIC io/problem_io.cpp io/result_json.cpp)
+  target_include_directories(kirchhoff_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(kirchhoff_io PUBLIC kirchhoff::kirchhoff nlohmann_json::nlohmann_json)
+  target_compile_options(kirchhoff_io PRIVATE ${KIRCHHOFF_WARNINGS})
+
   add_executable(kirchhoff_cli
     cli/main.cpp
+    cli/cli_support.cpp
+    cli/cmd_eval.cpp
+    cli/cmd_bench.cpp
+    cli/cmd_placeholders.cpp
   )
   set_target_properties(kirchhoff_cli PROPERTIES OUTPUT_NAME kirchhoff
                         RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-  target_link_libraries(kirchhoff_cli PRIVATE kirchhoff::kirchhoff nlohmann_json::nlohmann_json CLI11::CLI11)
+  target_link_libraries(kirchhoff_cli PRIVATE kirchhoff_io kirchhoff_bench_cases CLI11::CLI11)
   target_compile_options(kirchhoff_cli PRIVATE ${KIRCHHOFF_WARNINGS})
   install(TARGETS kirchhoff_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
