@@ -25,6 +25,16 @@ std::string element_path(const std::string& path, std::size_t index) {
   return path + "[" + std::to_string(index) + "]";
 }
 
+/// nlohmann's message without its "[json.exception.parse_error.101] " prefix.
+std::string json_error_message(const std::exception& error) {
+  std::string message = error.what();
+  if (!message.empty() && message.front() == '[') {
+    const std::size_t end = message.find("] ");
+    if (end != std::string::npos) message.erase(0, end + 2);
+  }
+  return message;
+}
+
 /// Builds the document like nlohmann's DOM parser, but stores every number with a fraction or
 /// exponent as its literal text, and knows the path of the value being read (for the one error
 /// that is about a value rather than the syntax: a number that overflows double).
@@ -67,7 +77,7 @@ class NumberTextSax : public nlohmann::detail::json_sax_dom_parser<json> {
     constexpr int kNumberOverflow = 406;
     if (error.id == kNumberOverflow && !levels_.empty())
       throw InvalidInput(pending_value_path(), "the number " + token + " is not finite in double");
-    throw InvalidInput("file", std::string("not valid JSON: ") + error.what());
+    throw InvalidInput("file", "not valid JSON: " + json_error_message(error));
   }
 
  private:
@@ -370,7 +380,7 @@ json parse_json_keeping_number_text(const std::string& text) {
   } catch (const InvalidInput&) {
     throw;
   } catch (const json::exception& error) {
-    throw InvalidInput("file", std::string("not valid JSON: ") + error.what());
+    throw InvalidInput("file", "not valid JSON: " + json_error_message(error));
   }
   return document;
 }
@@ -494,12 +504,30 @@ ClosedFormSpec parse_closed_form_text(const std::string& text) {
   return parse_closed_form(parse_json_keeping_number_text(text));
 }
 
+namespace {
+
+/// Runs `parse` on the file's text; a defect of the whole file names the file.
+template <class Parse>
+auto parse_file(const std::filesystem::path& path, Parse&& parse) {
+  const std::string text = read_text_file(path);
+  try {
+    return parse(text);
+  } catch (const InvalidInput& error) {
+    if (error.field() != "file") throw;
+    std::string reason = error.what();
+    reason.erase(0, error.field().size() + 2);
+    throw InvalidInput("file", "'" + path.string() + "': " + reason);
+  }
+}
+
+}  // namespace
+
 ProblemSpec read_problem_file(const std::filesystem::path& path) {
-  return parse_problem_text(read_text_file(path));
+  return parse_file(path, parse_problem_text);
 }
 
 ClosedFormSpec read_closed_form_file(const std::filesystem::path& path) {
-  return parse_closed_form_text(read_text_file(path));
+  return parse_file(path, parse_closed_form_text);
 }
 
 }  // namespace kirchhoff::io
