@@ -2,6 +2,7 @@
 // library's scalar types (double, long double, Binary128, Mpfr).
 
 #include "kirchhoff/solver.hpp"
+#include "kirchhoff/shooting.hpp"
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_multimin.h>
@@ -11,6 +12,7 @@
 #include <ceres/ceres.h>
 
 #include <cstdio>
+#include <functional>
 #include <memory>
 #include <sstream>
 #include <type_traits>
@@ -82,8 +84,10 @@ std::vector<T> simplex_steps(const std::vector<T>& x) {
 
 // --- simplex in double: GSL nmsimplex2 ---
 
+using CostFunction = std::function<double(const std::vector<double>&)>;
+
 struct GslCostContext {
-  const BoundaryProblem<double>* problem;
+  const CostFunction* cost;
   int evaluations = 0;
 };
 
@@ -92,15 +96,15 @@ double gsl_cost(const gsl_vector* v, void* params) {
   ++ctx->evaluations;
   std::vector<double> x(v->size);
   for (std::size_t i = 0; i < v->size; ++i) x[i] = gsl_vector_get(v, i);
-  const double c = cost_or_infinity(*ctx->problem, x);
-  return std::isfinite(c) ? c : GSL_POSINF;
+  const double c = (*ctx->cost)(x);
+  return std::isfinite(c) ? c : std::numeric_limits<double>::max();  // GSL rejects non-finite values
 }
 
-std::vector<double> simplex_gsl(const BoundaryProblem<double>& problem, const std::vector<double>& x0,
-                                double target_cost, double size_tolerance, int max_evaluations,
-                                StageSummary& stage) {
+std::vector<double> simplex_gsl(const CostFunction& cost, const std::vector<double>& x0, double target_cost,
+                                double size_tolerance, int max_evaluations, StageSummary& stage) {
   const std::size_t n = x0.size();
-  GslCostContext ctx{&problem};
+  gsl_set_error_handler_off();  // GSL reports through status codes; it must never abort the process
+  GslCostContext ctx{&cost};
   gsl_multimin_function fn{&gsl_cost, n, &ctx};
   std::unique_ptr<gsl_vector, decltype(&gsl_vector_free)> x(gsl_vector_alloc(n), &gsl_vector_free);
   std::unique_ptr<gsl_vector, decltype(&gsl_vector_free)> step(gsl_vector_alloc(n), &gsl_vector_free);
@@ -157,16 +161,10 @@ ceres::CostFunction* make_cost_function(const BoundaryProblem<double>& problem) 
       new CeresResidual<kResiduals, kUnknowns>{&problem});
 }
 
-std::vector<double> ceres_refine(const BoundaryProblem<double>& problem, std::vector<double> x,
-                                 int max_evaluations, StageSummary& stage) {
+/// Levenberg-Marquardt on one residual block (the cost function is taken over by Ceres).
+std::vector<double> ceres_minimise(ceres::CostFunction* cost, std::vector<double> x, int max_evaluations,
+                                   StageSummary& stage) {
   ceres::Problem cp;
-  ceres::CostFunction* cost = nullptr;
-  switch (problem.kind()) {
-    case ProblemKind::ClampedLoaded: cost = make_cost_function<3, 2>(problem); break;
-    case ProblemKind::ClampedPosition: cost = make_cost_function<3, 4>(problem); break;
-    case ProblemKind::ClampedPinned: cost = make_cost_function<6, 6>(problem); break;
-    case ProblemKind::ClampedClamped: cost = make_cost_function<9, 6>(problem); break;
-  }
   cp.AddResidualBlock(cost, nullptr, x.data());
   ceres::Solver::Options o;
   o.minimizer_type = ceres::TRUST_REGION;
@@ -184,6 +182,18 @@ std::vector<double> ceres_refine(const BoundaryProblem<double>& problem, std::ve
   stage.evaluations = summary.num_residual_evaluations + summary.num_jacobian_evaluations;
   stage.message = summary.message;
   return x;
+}
+
+std::vector<double> ceres_refine(const BoundaryProblem<double>& problem, std::vector<double> x,
+                                 int max_evaluations, StageSummary& stage) {
+  ceres::CostFunction* cost = nullptr;
+  switch (problem.kind()) {
+    case ProblemKind::ClampedLoaded: cost = make_cost_function<3, 2>(problem); break;
+    case ProblemKind::ClampedPosition: cost = make_cost_function<3, 4>(problem); break;
+    case ProblemKind::ClampedPinned: cost = make_cost_function<6, 6>(problem); break;
+    case ProblemKind::ClampedClamped: cost = make_cost_function<9, 6>(problem); break;
+  }
+  return ceres_minimise(cost, std::move(x), max_evaluations, stage);
 }
 
 // --- Newton polish at the working precision ---
@@ -303,7 +313,101 @@ int numerical_rank(const BoundaryProblem<T>& problem, const std::vector<T>& x) {
   return rank;
 }
 
+/// Status, cost and rank of a finished solve; `converged` only for |r| <= tolerance.
+template <class T>
+void finish_summary(SolveSummary<T>& out, bool evaluable, const std::vector<T>& r, int rank, int unknowns,
+                    const SolveOptions& options) {
+  if (!evaluable) {
+    out.status = SolveStatus::Failed;
+    out.message = "the residual cannot be evaluated at the result";
+    out.cost = out.residual_norm = T(std::numeric_limits<double>::infinity());
+    return;
+  }
+  out.residuals = r;
+  out.cost = detail::half_squared_norm(r);
+  out.residual_norm = norm(r);
+  out.jacobian_rank = rank;
+  out.family_dimension = rank < 0 ? 0 : unknowns - rank;
+  if (out.residual_norm <= T(options.tolerance)) {
+    out.status = SolveStatus::Converged;
+    out.message = "residual norm within the tolerance";
+  } else {
+    out.status = SolveStatus::NotConverged;
+    out.message = "residual norm above the tolerance";
+  }
+}
+
+// --- the shooting baseline: rk8pd from the left end, the same unknowns and residual ---
+
+struct ShootingResidual {
+  const BoundaryProblem<double>* problem;
+  Rk8pdOptions ivp;
+  bool evaluate(const std::vector<double>& x, std::vector<double>& r) const {
+    r.assign(problem->num_residuals(), 0.0);
+    try {
+      const auto end = integrate_rk8pd(problem->initial_state(x), problem->force(x), problem->twist_ratio(),
+                                       {problem->length()}, ivp);
+      problem->end_residual<double>(end.back(), r.data());
+    } catch (const std::exception&) {
+      return false;
+    }
+    for (double ri : r)
+      if (!std::isfinite(ri)) return false;
+    return true;
+  }
+  bool operator()(double const* const* parameters, double* residuals) const {
+    std::vector<double> r;
+    if (!evaluate(std::vector<double>(parameters[0], parameters[0] + problem->num_unknowns()), r)) return false;
+    std::copy(r.begin(), r.end(), residuals);
+    return true;
+  }
+};
+
 }  // namespace
+
+SolveSummary<double> solve_by_shooting(const BoundaryProblem<double>& problem, const std::vector<double>& start,
+                                       const SolveOptions& options, const Rk8pdOptions& ivp) {
+  options.validate();
+  const auto t0 = Clock::now();
+  SolveSummary<double> out;
+  out.kind = problem.kind();
+  out.unknown_names = problem.unknown_names();
+  out.start = start;
+  out.tolerance = options.tolerance;
+  const ShootingResidual shot{&problem, ivp};
+  const CostFunction cost = [&](const std::vector<double>& y) {
+    std::vector<double> r;
+    return shot.evaluate(y, r) ? detail::half_squared_norm(r) : std::numeric_limits<double>::infinity();
+  };
+  std::vector<double> x = start;
+  out.initial_cost = cost(x);
+  for (std::size_t k = 0; k < options.stages.size(); ++k) {
+    StageSummary stage;
+    stage.name = options.stages[k];
+    stage.initial_cost = cost(x);
+    const auto ts = Clock::now();
+    if (stage.name == "simplex") {
+      const bool last = k + 1 == options.stages.size();
+      x = simplex_gsl(cost, x, options.tolerance * options.tolerance / 2, last ? 0.0 : 1e-6,
+                      options.max_evaluations, stage);
+    } else {  // ceres (polish is the same Levenberg-Marquardt here: double only)
+      auto* f = new ceres::DynamicNumericDiffCostFunction<ShootingResidual, ceres::CENTRAL>(
+          new ShootingResidual(shot));
+      f->AddParameterBlock(problem.num_unknowns());
+      f->SetNumResiduals(problem.num_residuals());
+      x = ceres_minimise(f, x, options.max_evaluations, stage);
+    }
+    stage.seconds = seconds_since(ts);
+    stage.final_cost = cost(x);
+    out.stages.push_back(stage);
+  }
+  out.unknowns = x;
+  std::vector<double> r;
+  const bool ok = shot.evaluate(x, r);
+  finish_summary(out, ok, r, -1, problem.num_unknowns(), options);
+  out.seconds = seconds_since(t0);
+  return out;
+}
 
 template <class T>
 SolveSummary<T> solve(const BoundaryProblem<T>& problem, const BoundaryProblem<double>& problem_double,
@@ -336,10 +440,13 @@ SolveSummary<T> solve(const BoundaryProblem<T>& problem, const BoundaryProblem<d
       // Only a final simplex needs the working precision; before ceres or polish it runs in
       // double (GSL), which is as good for finding the basin and far cheaper than MPFR.
       const double size_tolerance = last ? 0.0 : 1e-6;
+      const CostFunction cost_double = [&](const std::vector<double>& y) {
+        return cost_or_infinity(problem_double, y);
+      };
       if constexpr (std::is_same_v<T, double>) {
-        x = simplex_gsl(problem, x, target_cost, size_tolerance, options.max_evaluations, stage);
+        x = simplex_gsl(cost_double, x, target_cost, size_tolerance, options.max_evaluations, stage);
       } else if (!last) {
-        x = convert<T>(simplex_gsl(problem_double, to_doubles(x), to_double(target_cost), size_tolerance,
+        x = convert<T>(simplex_gsl(cost_double, to_doubles(x), to_double(target_cost), size_tolerance,
                                    options.max_evaluations, stage));
       } else {
         const auto cost = [&](const std::vector<T>& y) { return cost_or_infinity(problem, y); };
@@ -361,25 +468,8 @@ SolveSummary<T> solve(const BoundaryProblem<T>& problem, const BoundaryProblem<d
   }
 
   out.unknowns = x;
-  if (!detail::try_residual(problem, x, r)) {
-    out.status = SolveStatus::Failed;
-    out.message = "the residual cannot be evaluated at the result";
-    out.cost = out.residual_norm = T(std::numeric_limits<double>::infinity());
-    out.seconds = seconds_since(t0);
-    return out;
-  }
-  out.residuals = r;
-  out.cost = detail::half_squared_norm(r);
-  out.residual_norm = norm(r);
-  out.jacobian_rank = numerical_rank(problem, x);
-  out.family_dimension = out.jacobian_rank < 0 ? 0 : problem.num_unknowns() - out.jacobian_rank;
-  if (out.residual_norm <= T(options.tolerance)) {
-    out.status = SolveStatus::Converged;
-    out.message = "residual norm within the tolerance";
-  } else {
-    out.status = SolveStatus::NotConverged;
-    out.message = "residual norm above the tolerance";
-  }
+  const bool ok = detail::try_residual(problem, x, r);
+  finish_summary(out, ok, r, ok ? numerical_rank(problem, x) : -1, problem.num_unknowns(), options);
   out.seconds = seconds_since(t0);
   return out;
 }

@@ -26,6 +26,7 @@
 #include "kirchhoff/closed_form.hpp"
 #include "kirchhoff/decimal.hpp"
 #include "kirchhoff/errors.hpp"
+#include "kirchhoff/ivp.hpp"
 #include "kirchhoff/problem.hpp"
 #include "kirchhoff/scalar.hpp"
 
@@ -70,6 +71,15 @@ class BoundaryProblem {
   /// The residual vector (num_residuals() entries) for the unknowns x.
   template <class S>
   void residual(const S* x, S* r) const;
+  /// The residual from the state at s = L in the global frame (shared by the closed form and the
+  /// shooting baseline, so that both solve exactly the same equations).
+  template <class S>
+  void end_residual(const RodIvpState<S>& end, S* r) const;
+  /// The state at s = 0 in the global frame (R, d_i of the clamp, M(0) from eqn 2 at s = 0),
+  /// from which an initial-value integration reproduces the rod: the shooting baseline's start.
+  RodIvpState<D> initial_state(const std::vector<D>& x) const;
+  /// The constant internal force in the global frame, scaled units.
+  Vec3<D> force(const std::vector<D>& x) const;
   /// Half the squared residual norm: the paper's cost f1 or f2.
   D cost(const std::vector<D>& x) const;
 
@@ -330,7 +340,9 @@ PlacedRod<S> BoundaryProblem<D>::place(const S* x) const {
     case ProblemKind::ClampedClamped: {
       const Vec3<S> force(x[0], x[1], x[2]), moment(x[3], x[4], x[5]);
       p.F = sqrt(force.squaredNorm());
-      place_with_axis<S>(Vec3<S>(force / p.F), rod);
+      // Z along the force; without force along the moment (then constant), else along d3L.
+      const S Mn = sqrt(moment.squaredNorm());
+      place_with_axis<S>(p.F > 0 ? Vec3<S>(force / p.F) : (Mn > 0 ? Vec3<S>(moment / Mn) : d3), rod);
       const Vec3<S> Z = rod.axes.col(2);
       p.Mz = moment.dot(Z);
       p.M3 = moment.dot(d3);
@@ -348,25 +360,33 @@ void BoundaryProblem<D>::residual(const S* x, S* r) const {
   const ClosedFormRod<S> rod(placed.parameters);
   const RodState<S> end = rod.state(cast<S>(length_));
   const Mat3<S>& axes = placed.axes;
+  end_residual<S>(RodIvpState<S>{placed.origin + axes * end.R, axes * end.d1, axes * end.d2, axes * end.d3,
+                                 axes * end.M},
+                  r);
+}
+
+template <class D>
+template <class S>
+void BoundaryProblem<D>::end_residual(const RodIvpState<S>& end, S* r) const {
   switch (kind_) {
     case ProblemKind::ClampedLoaded: {
-      // kappa_bar_i = M_R . d_i(L), kappa_bar_3 = M_R . d3(L) / b (Sec. 3.1).
-      const Vec3<S> MR = axes.transpose() * cast<S>(right_moment_);
-      r[0] = end.kappa[0] - MR.dot(end.d1);
-      r[1] = end.kappa[1] - MR.dot(end.d2);
-      r[2] = end.kappa[2] - MR.dot(end.d3) / placed.parameters.twist_ratio;
+      // kappa(L) - kappa_bar(L) with kappa_i = M . d_i, kappa_3 = M . d3 / b and kappa_bar from M_R
+      // (Sec. 3.1, eqn 18).
+      const Vec3<S> dM = end.M - cast<S>(right_moment_);
+      r[0] = dM.dot(end.d1);
+      r[1] = dM.dot(end.d2);
+      r[2] = dM.dot(end.d3) / cast<S>(twist_ratio_);
       break;
     }
     case ProblemKind::ClampedPosition:
     case ProblemKind::ClampedPinned:
     case ProblemKind::ClampedClamped: {
-      const Vec3<S> dR = placed.origin + axes * end.R - cast<S>(right_position_);
+      const Vec3<S> dR = end.R - cast<S>(right_position_);
       for (int i = 0; i < 3; ++i) r[i] = dR[i];
       if (kind_ == ProblemKind::ClampedPinned) {
-        const Vec3<S> M = axes * end.M;
-        for (int i = 0; i < 3; ++i) r[3 + i] = M[i];
+        for (int i = 0; i < 3; ++i) r[3 + i] = end.M[i];
       } else if (kind_ == ProblemKind::ClampedClamped) {
-        const Vec3<S> e1 = axes * end.d1 - cast<S>(right_d1_), e2 = axes * end.d2 - cast<S>(right_d2_);
+        const Vec3<S> e1 = end.d1 - cast<S>(right_d1_), e2 = end.d2 - cast<S>(right_d2_);
         for (int i = 0; i < 3; ++i) {
           r[3 + i] = e1[i];
           r[6 + i] = e2[i];
@@ -375,6 +395,34 @@ void BoundaryProblem<D>::residual(const S* x, S* r) const {
       break;
     }
   }
+}
+
+template <class D>
+RodIvpState<D> BoundaryProblem<D>::initial_state(const std::vector<D>& x) const {
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  // kappa(0) from eqn 2 at s = 0: alpha'(0) sin(beta0) = (Mz - M3 z0)/sin(beta0), beta'(0) = P,
+  // in the frame (alpha0, beta0, gamma0); no elliptic function is involved.
+  const PlacedRod<D> placed = place<D>(x.data());
+  const RodParameters<D>& p = placed.parameters;
+  const D sb = sqrt((1 - p.z0) * (1 + p.z0));
+  const D alpha_sinb = sb > 0 ? D((p.Mz - p.M3 * p.z0) / sb) : D(0);
+  const D cg = cos(p.gamma0), sg = sin(p.gamma0);
+  const D k1 = -alpha_sinb * cg + p.P * sg, k2 = alpha_sinb * sg + p.P * cg;
+  RodIvpState<D> y;
+  y.R = left_position_;
+  y.d1 = left_d1_;
+  y.d2 = left_d2_;
+  y.d3 = left_d3_;
+  y.M = k1 * left_d1_ + k2 * left_d2_ + p.M3 * left_d3_;
+  return y;
+}
+
+template <class D>
+Vec3<D> BoundaryProblem<D>::force(const std::vector<D>& x) const {
+  const PlacedRod<D> placed = place<D>(x.data());
+  return placed.axes.col(2) * placed.parameters.F;
 }
 
 template <class D>

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <array>
+#include <memory>
 #include <vector>
 
 #include "kirchhoff/detail/quadrature.hpp"
@@ -101,6 +102,12 @@ class ClosedFormRod {
     T z, sqrt_one_minus_z, sqrt_one_plus_z;
   };
   Height height(const JacobiValues<T>& j) const;
+  /// alpha, gamma and everything but R at s.
+  RodState<T> angles_and_frame(const T& s, const Phase& ph) const;
+  /// True when R across Z from (M(0) - M(s))/F would lose more than 3 digits.
+  bool weak_force(const T& s) const;
+  template <class Integrand>
+  T fixed_quadrature(const Integrand& f, const T& s) const;
   RodState<T> frame_state(const T& s, const T& alpha, const Height& h, const T& gamma,
                           const JacobiValues<T>& j) const;
   T alpha_rate(const Height& h) const;
@@ -424,20 +431,37 @@ RodState<T> ClosedFormRod<T>::frame_state(const T& s, const T& alpha, const Heig
 }
 
 template <class T>
-RodState<T> ClosedFormRod<T>::state(const T& s) const {
-  using std::cos;
-  using std::sin;
+bool ClosedFormRod<T>::weak_force(const T& s) const {
+  using std::abs;
   using std::sqrt;
-  if (!is_finite(s)) throw InvalidInput("s", "must be finite");
-  const CubicRoots<T>& r = roots_;
-  const T &M3 = p_.M3, &b = p_.twist_ratio;
-  if (straight()) {
-    const Height h{p_.z0, sqrt(r.one_minus_z1), sqrt(r.one_plus_z1)};
-    RodState<T> st = frame_state(s, p_.alpha0, h, p_.gamma0, JacobiValues<T>{T(0), T(1), T(1)});
-    st.R = s * d30_;
-    return st;
+  const T reach = std::max<T>(T(1), abs(s));
+  return p_.F * reach * 1000 < sqrt(M0_.squaredNorm());
+}
+
+template <class T>
+template <class Integrand>
+T ClosedFormRod<T>::fixed_quadrature(const Integrand& f, const T& s) const {
+  using std::abs;
+  using std::ceil;
+  static thread_local std::unique_ptr<detail::GaussLegendre<T>> rule;
+  static thread_local int rule_bits = 0;
+  if (!rule || rule_bits != ScalarTraits<T>::bits()) {
+    rule = std::make_unique<detail::GaussLegendre<T>>(24);
+    rule_bits = ScalarTraits<T>::bits();
   }
-  const Phase ph = phase(lambda_ * s + u0_);
+  // 24 nodes per piece of at most one radian of turning: error far below eps for these integrands.
+  const double rate = to_double(T(sqrt(M0_.squaredNorm()) + lambda_ + 1));
+  const long pieces = std::max(1L, static_cast<long>(std::ceil(to_double(abs(s)) * rate)));
+  T sum(0);
+  for (long i = 0; i < pieces; ++i)
+    sum += rule->apply(f, s * T(static_cast<double>(i)) / T(static_cast<double>(pieces)),
+                       s * T(static_cast<double>(i + 1)) / T(static_cast<double>(pieces))).first;
+  return sum;
+}
+
+template <class T>
+RodState<T> ClosedFormRod<T>::angles_and_frame(const T& s, const Phase& ph) const {
+  const CubicRoots<T>& r = roots_;
   const Height h = height(ph.at_u);
   // I1 = int ds/(1 - z), I2 = int ds/(1 + z) (CLOSED_FORM_NOTES.md 5).
   T A_I1(0), B_I2(0);
@@ -452,12 +476,35 @@ RodState<T> ClosedFormRod<T>::state(const T& s) const {
     }
   }
   const T alpha = p_.alpha0 + A_I1 + B_I2;
-  const T gamma = p_.gamma0 + (1 / b - 1) * M3 * s - A_I1 + B_I2;
-  RodState<T> st = frame_state(s, alpha, h, gamma, ph.at_u);
+  const T gamma = p_.gamma0 + (1 / p_.twist_ratio - 1) * p_.M3 * s - A_I1 + B_I2;
+  return frame_state(s, alpha, h, gamma, ph.at_u);
+}
+
+template <class T>
+RodState<T> ClosedFormRod<T>::state(const T& s) const {
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  if (!is_finite(s)) throw InvalidInput("s", "must be finite");
+  const CubicRoots<T>& r = roots_;
+  if (straight()) {
+    const Height h{p_.z0, sqrt(r.one_minus_z1), sqrt(r.one_plus_z1)};
+    RodState<T> st = frame_state(s, p_.alpha0, h, p_.gamma0, JacobiValues<T>{T(0), T(1), T(1)});
+    st.R = s * d30_;
+    return st;
+  }
+  const Phase ph = phase(lambda_ * s + u0_);
+  RodState<T> st = angles_and_frame(s, ph);
   // Position: R_Z = z1 s + (z2 - z1)/lambda [D(am u) - D(am u0)]; across Z from M + R x F = M(0).
   const T RZ = r.z1 * s + r.z2_minus_z1 * (ph.D - phase0_.D) / lambda_;
-  if (p_.F > 0) {
+  if (p_.F > 0 && !weak_force(s)) {
     st.R = Vec3<T>((st.M[1] - M0_[1]) / p_.F, (M0_[0] - st.M[0]) / p_.F, RZ);
+  } else if (p_.F > 0) {
+    // Weak force: (M(0) - M(s))/F would lose log10(|M|/(F s)) digits; integrate d3 across Z
+    // with a fixed Gauss-Legendre rule on pieces short against the turning rate |M| + lambda.
+    const auto d3_at = [&](const T& sigma) { return angles_and_frame(sigma, phase(lambda_ * sigma + u0_)).d3; };
+    st.R = Vec3<T>(fixed_quadrature([&](const T& sigma) { return d3_at(sigma)[0]; }, s),
+                   fixed_quadrature([&](const T& sigma) { return d3_at(sigma)[1]; }, s), RZ);
   } else {
     // F = 0: M is constant and d3 turns about it at the rate |M| (a helix), in closed form.
     const T w = sqrt(M0_.squaredNorm());

@@ -17,6 +17,7 @@
 #include "kirchhoff/boundary.hpp"
 #include "kirchhoff/problem.hpp"
 #include "kirchhoff/scalar.hpp"
+#include "kirchhoff/shooting.hpp"
 
 namespace kirchhoff {
 
@@ -80,6 +81,12 @@ SolveSummary<T> solve(const ProblemSpec& spec, const SolveOptions& options);
 template <class T>
 SolveSummary<T> solve(const BoundaryProblem<T>& problem, const BoundaryProblem<double>& problem_double,
                       const std::vector<T>& start, const SolveOptions& options);
+
+/// The shooting baseline: the same unknowns, start, residual (BoundaryProblem::end_residual) and
+/// stages, with the state at L from a GSL rk8pd integration from the left end instead of the
+/// closed form; Ceres gets central-difference derivatives. Double only ("polish" runs as ceres).
+SolveSummary<double> solve_by_shooting(const BoundaryProblem<double>& problem, const std::vector<double>& start,
+                                       const SolveOptions& options, const Rk8pdOptions& ivp = {});
 
 // ---------------------------------------------------------------------------------------------
 // Generic stages (any T). The residual callback returns false where it cannot evaluate.

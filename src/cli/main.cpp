@@ -12,9 +12,9 @@ namespace {
 
 /// Every subcommand, in the order of `kirchhoff --help`.
 constexpr std::array<kirchhoff::cli::CommandRegistration, 6> kCommands{
-    kirchhoff::cli::add_solve_command_placeholder,
+    kirchhoff::cli::add_solve_command,
     kirchhoff::cli::add_eval_command,
-    kirchhoff::cli::add_paper_command_placeholder,
+    kirchhoff::cli::add_paper_command,
     kirchhoff::cli::add_basin_command_placeholder,
     kirchhoff::cli::add_precision_command_placeholder,
     kirchhoff::cli::add_bench_command,

@@ -1,0 +1,84 @@
+#pragma once
+/// The result of `kirchhoff solve` (PROBLEM_FORMAT.md, "Results"): status, kind, precision,
+/// unknowns, integrals (F, Mz, M3, H, scaled), residual norm and cost, the stages, both ends
+/// in the global frame and the units of the file, optional centreline samples, and the rank of
+/// the Jacobian with the dimension of the solution family; "decimal" above 53 bits.
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "io/result_json.hpp"
+#include "kirchhoff/boundary.hpp"
+#include "kirchhoff/solver.hpp"
+
+namespace kirchhoff::io {
+
+template <class T>
+nlohmann::ordered_json end_json(const EndState<T>& end, NumberForm form, const std::string& where) {
+  return {{"position", encode_vector(end.position, form, where + ".position")},
+          {"d1", encode_vector(end.d1, form, where + ".d1")},
+          {"d2", encode_vector(end.d2, form, where + ".d2")},
+          {"force", encode_vector(end.force, form, where + ".force")},
+          {"moment", encode_vector(end.moment, form, where + ".moment")}};
+}
+
+/// `samples` > 0 adds samples + 1 equally spaced centreline points in the global frame.
+template <class T>
+nlohmann::ordered_json solve_result_json(const BoundaryProblem<T>& problem, const SolveSummary<T>& summary,
+                                         int bits, int samples) {
+  nlohmann::ordered_json result{{"status", to_string(summary.status)},
+                                {"kind", to_string(summary.kind)},
+                                {"precision_bits", bits}};
+  const bool usable_point = summary.status != SolveStatus::Failed;
+  const PlacedRod<T> placed = problem.template place<T>(summary.unknowns.data());
+  add_reported_quantities(result, bits, [&](NumberForm form) {
+    nlohmann::ordered_json q;
+    nlohmann::ordered_json unknowns = nlohmann::ordered_json::object();
+    for (std::size_t i = 0; i < summary.unknowns.size(); ++i)
+      unknowns[summary.unknown_names[i]] = encode_number(summary.unknowns[i], form, "unknowns." + summary.unknown_names[i]);
+    q["unknowns"] = unknowns;
+    if (usable_point) {
+      const ClosedFormRod<T> rod(placed.parameters);
+      q["integrals"] = {{"F", encode_number(placed.parameters.F, form, "integrals.F")},
+                        {"Mz", encode_number(placed.parameters.Mz, form, "integrals.Mz")},
+                        {"M3", encode_number(placed.parameters.M3, form, "integrals.M3")},
+                        {"H", encode_number(rod.energy(), form, "integrals.H")}};
+      q["residual_norm"] = encode_number(summary.residual_norm, form, "residual_norm");
+      q["cost"] = encode_number(summary.cost, form, "cost");
+    }
+    return q;
+  });
+  nlohmann::ordered_json stages = nlohmann::ordered_json::array();
+  for (const StageSummary& s : summary.stages)
+    stages.push_back({{"name", s.name},
+                      {"evaluations", s.evaluations},
+                      {"cost", std::isfinite(s.final_cost) ? nlohmann::ordered_json(s.final_cost) : nlohmann::ordered_json()},
+                      {"seconds", s.seconds},
+                      {"message", s.message}});
+  result["stages"] = stages;
+  result["seconds"] = summary.seconds;
+  result["jacobian_rank"] = summary.jacobian_rank;
+  result["family_dimension"] = summary.family_dimension;
+  result["message"] = summary.message;
+  if (usable_point) {
+    const auto [left, right] = problem.ends(summary.unknowns);
+    result["ends"] = {{"left", end_json(left, NumberForm::Json, "ends.left")},
+                      {"right", end_json(right, NumberForm::Json, "ends.right")}};
+    if (samples > 0) {
+      const ClosedFormRod<T> rod(placed.parameters);
+      nlohmann::ordered_json s = nlohmann::ordered_json::array(), position = nlohmann::ordered_json::array();
+      for (int i = 0; i <= samples; ++i) {
+        const T si = problem.length() * T(i) / T(samples);
+        const Vec3<T> R = placed.origin + placed.axes * rod.state(si).R;
+        s.push_back(encode_number(si, NumberForm::Json, "samples.s"));
+        position.push_back(encode_vector(R, NumberForm::Json, "samples.position"));
+      }
+      result["samples"] = {{"s", s}, {"position", position}};
+    }
+  }
+  return result;
+}
+
+}  // namespace kirchhoff::io
