@@ -1,0 +1,73 @@
+// PLplot glue for plot_rods.hpp.
+#include "plot/plot_rods.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+
+#include <plplot.h>
+
+namespace kirchhoff::plot {
+
+void plot_curves(const std::vector<Curve>& curves, const PlotOptions& options, const std::string& file) {
+  double xmin = std::numeric_limits<double>::infinity(), xmax = -xmin, ymin = xmin, ymax = -xmin;
+  for (const Curve& c : curves) {
+    for (double v : c.x)
+      if (std::isfinite(v)) xmin = std::min(xmin, v), xmax = std::max(xmax, v);
+    for (double v : c.y)
+      if (std::isfinite(v)) ymin = std::min(ymin, v), ymax = std::max(ymax, v);
+  }
+  if (!(xmin <= xmax) || !(ymin <= ymax)) throw std::runtime_error("plot: no finite points to draw");
+  // A margin of 8% (and a unit range around a single point); room for the legend on top.
+  const double dx = std::max(xmax - xmin, 1e-12), dy = std::max(ymax - ymin, 1e-12);
+  xmin -= 0.08 * dx, xmax += 0.08 * dx;
+  ymin -= 0.08 * dy, ymax += 0.30 * dy;
+
+  if (std::FILE* probe = std::fopen(file.c_str(), "wb")) {
+    std::fclose(probe);
+  } else {
+    throw std::runtime_error("plot: cannot write " + file);
+  }
+  plsstrm(0);
+  plsdev("pngcairo");
+  plsfnam(file.c_str());
+  const std::string geometry = std::to_string(options.width) + "x" + std::to_string(options.height);
+  plsetopt("geometry", geometry.c_str());
+  plscolbg(255, 255, 255);  // white background, black axes
+  plinit();
+  plscol0(15, 0, 0, 0);  // colour 15 (axes, text) black on the white background
+  plcol0(15);
+  plenv(xmin, xmax, ymin, ymax, options.equal_aspect ? 1 : 0, 0);
+  pllab(options.x_label.c_str(), options.y_label.c_str(), options.title.c_str());
+
+  static const PLINT colors[] = {1, 3, 9, 8, 4, 10, 12, 13};  // red, green, blue, brown, ...
+  const std::size_t n = curves.size();
+  std::vector<PLINT> opt(n, PL_LEGEND_LINE), line_colors(n), line_styles(n, 1), text_colors(n);
+  std::vector<PLFLT> line_widths(n, 2.0);
+  std::vector<const char*> text(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const PLINT col = colors[i % (sizeof colors / sizeof colors[0])];
+    line_colors[i] = col;
+    text_colors[i] = 15;
+    text[i] = curves[i].label.c_str();
+    plcol0(col);
+    plwidth(2.0);
+    std::vector<PLFLT> x(curves[i].x.begin(), curves[i].x.end()), y(curves[i].y.begin(), curves[i].y.end());
+    plline(static_cast<PLINT>(std::min(x.size(), y.size())), x.data(), y.data());
+  }
+  plwidth(1.0);
+  if (n > 0) {
+    PLFLT legend_width = 0, legend_height = 0;
+    plcol0(15);
+    pllegend(&legend_width, &legend_height, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
+             PL_POSITION_TOP | PL_POSITION_RIGHT | PL_POSITION_INSIDE, 0.02, 0.02, 0.12, 0, 15, 1, 0, 0,
+             static_cast<PLINT>(n), opt.data(), 1.0, 1.0, 2.0, 1.0, text_colors.data(), text.data(), nullptr,
+             nullptr, nullptr, nullptr, line_colors.data(), line_styles.data(), line_widths.data(), nullptr,
+             nullptr, nullptr, nullptr);
+  }
+  plend();
+}
+
+}  // namespace kirchhoff::plot

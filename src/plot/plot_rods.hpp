@@ -1,0 +1,25 @@
+#pragma once
+/// PNG plots of rod centrelines with PLplot (device pngcairo, headless), shared by the commands.
+
+#include <string>
+#include <vector>
+
+namespace kirchhoff::plot {
+
+/// One curve in the plane of the plot: x[i], y[i] in the units of the axis labels.
+struct Curve {
+  std::vector<double> x, y;
+  std::string label;  ///< legend entry
+};
+
+struct PlotOptions {
+  std::string title;
+  std::string x_label, y_label;
+  int width = 800, height = 600;  ///< pixels
+  bool equal_aspect = true;       ///< the same scale on both axes (true shapes)
+};
+
+/// Draws the curves with a legend into `file` (PNG). Throws std::runtime_error if PLplot fails.
+void plot_curves(const std::vector<Curve>& curves, const PlotOptions& options, const std::string& file);
+
+}  // namespace kirchhoff::plot
