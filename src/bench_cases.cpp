@@ -4,7 +4,10 @@
 #include <benchmark/benchmark.h>
 
 #include <optional>
+#include <string>
 #include <vector>
+
+#include "kirchhoff/solver.hpp"
 
 #if __has_include("kirchhoff/shooting.hpp")
 #include "kirchhoff/shooting.hpp"
@@ -46,6 +49,81 @@ void shoot_at_length(benchmark::State& state) {
 }
 #endif
 
+
+/// The paper's problem (Sec. 4, Table 1) at L = 10 from the paper's start (M3, P) = (-2, -2).
+ProblemSpec paper_problem_l10() {
+  const auto d = [](const char* t) { return Decimal(t, std::stod(t)); };
+  ProblemSpec spec;
+  spec.kind = ProblemKind::ClampedLoaded;
+  spec.rod.length = kPaperLength;
+  spec.rod.young_modulus = d("3.89e10");
+  spec.rod.poisson_ratio = d("0.25");
+  spec.rod.radius = d("0.005");
+  spec.left_position = {d("0"), d("0"), d("0")};
+  spec.left_d1 = {d("0"), d("0"), d("1")};
+  spec.left_d2 = {d("1"), d("0"), d("0")};
+  spec.right_force = Decimal3{d("0"), d("0"), d("-2")};
+  spec.right_moment = Decimal3{d("0"), d("0"), d("5")};
+  spec.start = {{"M3", d("-2")}, {"P", d("-2")}};
+  return spec;
+}
+
+SolveOptions solve_options(std::vector<std::string> stages, double tolerance) {
+  SolveOptions options;
+  options.stages = std::move(stages);
+  options.tolerance = tolerance;
+  return options;
+}
+
+/// solve<T> of the paper's problem from the paper's start; `bits` > 0 runs Mpfr at that precision.
+template <class T>
+void solve_paper(benchmark::State& state, int bits, const SolveOptions& options) {
+  std::optional<MpfrPrecisionGuard> precision;
+  if (bits > 0) precision.emplace(bits);
+  const ProblemSpec spec = paper_problem_l10();
+  const BoundaryProblem<T> problem(spec);
+  const BoundaryProblem<double> problem_double(spec);
+  for (auto _ : state) {
+    SolveSummary<T> summary = solve<T>(problem, problem_double, problem.start(), options);
+    if (summary.status != SolveStatus::Converged) {
+      state.SkipWithError(("not converged: " + summary.BriefReport()).c_str());
+      break;
+    }
+    benchmark::DoNotOptimize(summary);
+  }
+}
+
+/// The shooting baseline (GSL rk8pd at 1e-12, central-difference Ceres) from the paper's start.
+void solve_paper_shooting(benchmark::State& state, const SolveOptions& options) {
+  const BoundaryProblem<double> problem(paper_problem_l10());
+  Rk8pdOptions ivp;
+  ivp.rel_tol = 1e-12;
+  for (auto _ : state) {
+    SolveSummary<double> summary = solve_by_shooting(problem, problem.start(), options, ivp);
+    if (summary.status != SolveStatus::Converged) {
+      state.SkipWithError(("not converged: " + summary.BriefReport()).c_str());
+      break;
+    }
+    benchmark::DoNotOptimize(summary);
+  }
+}
+
+/// The Ceres stage alone (double, exact Jet derivatives), started from the simplex stage's result
+/// from the paper's start (computed once, outside the timing).
+void ceres_stage_double(benchmark::State& state) {
+  const BoundaryProblem<double> problem(paper_problem_l10());
+  const SolveSummary<double> simplex = solve<double>(problem, problem, problem.start(), solve_options({"simplex"}, 1e-12));
+  const SolveOptions ceres = solve_options({"ceres"}, 1e-12);
+  for (auto _ : state) {
+    SolveSummary<double> summary = solve<double>(problem, problem, simplex.unknowns, ceres);
+    if (summary.status != SolveStatus::Converged) {
+      state.SkipWithError(("not converged: " + summary.BriefReport()).c_str());
+      break;
+    }
+    benchmark::DoNotOptimize(summary);
+  }
+}
+
 }  // namespace
 
 void register_core_benchmarks() {
@@ -56,7 +134,18 @@ void register_core_benchmarks() {
 #ifdef KIRCHHOFF_BENCH_HAS_SHOOTING
   benchmark::RegisterBenchmark("shoot_at_L/rk8pd_1e-12", shoot_at_length)->Unit(benchmark::kNanosecond);
 #endif
-  // HOOK solve/double, solve/mpfr256, solve/shooting: register here once the solvers exist.
+  // The full pipeline on the paper's problem at L = 10 from the paper's start (-2, -2).
+  benchmark::RegisterBenchmark("solve/double", [](benchmark::State& s) {
+    solve_paper<double>(s, 0, solve_options({"simplex", "ceres"}, 1e-12));
+  })->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("solve/mpfr256", [](benchmark::State& s) {
+    solve_paper<Mpfr>(s, 256, solve_options({"simplex", "ceres", "polish"}, 1e-70));
+  })->Unit(benchmark::kMicrosecond);
+  // The shooting baseline: the same problem, start (-2, -2), stages simplex,ceres and tolerance.
+  benchmark::RegisterBenchmark("solve/shooting", [](benchmark::State& s) {
+    solve_paper_shooting(s, solve_options({"simplex", "ceres"}, 1e-12));
+  })->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("ceres_stage/double", ceres_stage_double)->Unit(benchmark::kMicrosecond);
 }
 
 }  // namespace kirchhoff::bench_cases
