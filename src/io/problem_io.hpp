@@ -15,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "kirchhoff/boundary.hpp"
 #include "kirchhoff/closed_form.hpp"
 #include "kirchhoff/decimal.hpp"
 #include "kirchhoff/errors.hpp"
@@ -48,23 +49,10 @@ ClosedFormSpec parse_closed_form_text(const std::string& text);
 ProblemSpec read_problem_file(const std::filesystem::path& path);
 ClosedFormSpec read_closed_form_file(const std::filesystem::path& path);
 
-/// Bending stiffness EI of a rod: 1 for a scaled rod, E I for a physical one with the second
-/// moment of area of a circular section I = pi r^4 / 4 (the standard value; the paper's text
-/// writes pi r^4 / 2). This is the one place that choice is made: the project's tests check which
-/// one reproduces the paper's Table 1.
-template <class T>
-T bending_stiffness(const RodSpec& rod) {
-  if (!rod.physical()) return T(1);
-  const T r = to_scalar<T>(*rod.radius);
-  return to_scalar<T>(*rod.young_modulus) * ScalarTraits<T>::pi() * r * r * r * r / T(4);
-}
-
-/// Twist ratio b = mu J / (E I): as given for a scaled rod, 1 / (1 + nu) for a physical one.
-template <class T>
-T twist_ratio(const RodSpec& rod) {
-  if (!rod.physical()) return to_scalar<T>(*rod.twist_ratio);
-  return T(1) / (T(1) + to_scalar<T>(*rod.poisson_ratio));
-}
+/// EI and b of a rod: kirchhoff::detail::bending_stiffness and twist_ratio (boundary.hpp), the
+/// one place where I = pi r^4 / 4 is chosen.
+using kirchhoff::detail::bending_stiffness;
+using kirchhoff::detail::twist_ratio;
 
 /// The closed form's parameters of an eval file (integrals already in scaled units).
 template <class T>
