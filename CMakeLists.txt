@@ -26,7 +26,8 @@ find_library(GMP_LIBRARY gmp REQUIRED)
 find_library(QUADMATH_LIBRARY NAMES quadmath libquadmath.so.0 REQUIRED)
 
 # Warnings as errors in the project's own code only.
-set(KIRCHHOFF_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wno-psabi)
+# -Wno-restrict: GCC 12 false positive inside Boost.Multiprecision's mpfr str() (inlined into our code).
+set(KIRCHHOFF_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wno-psabi -Wno-restrict)
 
 add_subdirectory(src)
 if(KIRCHHOFF_BUILD_TESTS)

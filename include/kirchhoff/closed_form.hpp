@@ -104,7 +104,10 @@ class ClosedFormRod {
   Height height(const JacobiValues<T>& j) const;
   /// alpha, gamma and everything but R at s.
   RodState<T> angles_and_frame(const T& s, const Phase& ph) const;
-  /// True when R across Z from (M(0) - M(s))/F would lose more than 3 digits.
+  /// The same when z stays at z0 (stationary_): uniform rates.
+  RodState<T> stationary_frame(const T& s) const;
+  /// True when R across Z from (M(0) - M(s))/F would lose more than 6 digits (then d3 is
+  /// integrated; its cost grows like s |M|, so the switch is not made earlier).
   bool weak_force(const T& s) const;
   template <class Integrand>
   T fixed_quadrature(const Integrand& f, const T& s) const;
@@ -123,6 +126,7 @@ class ClosedFormRod {
   T A_, B_;                  ///< (Mz - M3)/2, (Mz + M3)/2; A = 0 when z2 = 1, B = 0 when z1 = -1
   bool signed_at_top_ = false, signed_at_bottom_ = false;  ///< removable poles reached
   bool n_form_ = false;      ///< I2 through Pi(N; am(u - K)) (no cancellation as z1 -> -1)
+  bool stationary_ = false;  ///< z0 at the double root z2 = z3: z = z0 for all s
   T n1_, n2_, N_;            ///< characteristics of Pi for I1, I2 (n2 form) or I2 (N form)
   T one_minus_n1_, one_minus_n2_, one_minus_N_;
   T cpl_pix1_, cpl_pix2_;    ///< complete (Pi(n) - K)/n = RJ(0, m1, 1, 1 - n)/3
@@ -252,7 +256,10 @@ ClosedFormRod<T>::ClosedFormRod(const RodParameters<T>& parameters)
     r.F_z3_minus_z1 = F_w3_minus_other + F * r.z2_minus_z1;
   } else {
     r.F_z3_minus_z1 = F_w3_minus_other;
-    r.F_z3_minus_z2 = F_w3_minus_other - F * r.z2_minus_z1;
+    // F (z3 - z2) = F (z3 - z1) - F (z2 - z1), or F w3 - F w2 when that cancels less (z3, z2
+    // both near z0, as for a nearly straight rod along the force: m1 ~ P^2).
+    using std::abs;
+    r.F_z3_minus_z2 = (abs(F * w2) * 2 < abs(F_w3)) ? T(F_w3 - F * w2) : T(F_w3_minus_other - F * r.z2_minus_z1);
     if (r.F_z3_minus_z2 < 0) r.F_z3_minus_z2 = T(0);
   }
   r.F_z3_plus_one = F_w3 + F * one_plus_z0;
@@ -281,14 +288,19 @@ ClosedFormRod<T>::ClosedFormRod(const RodParameters<T>& parameters)
   modulus_ = EllipticModulus<T>(r.m, r.m1);
 
   // Removable poles: z2 = 1 with A = 0 (or z1 = -1 with B = 0) is reached and passed through.
-  signed_at_top_ = (A_ == 0 && r.one_minus_z2 == 0);
-  signed_at_bottom_ = (B_ == 0 && r.one_plus_z1 == 0);
+  signed_at_top_ = (is_zero(A_) && r.one_minus_z2 == 0);
+  signed_at_bottom_ = (is_zero(B_) && r.one_plus_z1 == 0);
   if (r.one_minus_z2 == 0) A_ = T(0);  // consistent to rounding: 4A^2 = 2F(1-z1)(1-z2)(z3-1)
   if (r.one_plus_z1 == 0) B_ = T(0);
 
   // Phase: sn^2(u0) = (z0 - z1)/(z2 - z1); u0 > 0 when z'(0) = -sin(beta0) P > 0. At P = 0, z0 is
   // a root itself: u0 = 0 (z0 = z1) or K (z0 = z2) exactly, with no rounding choosing.
-  if (r.z2_minus_z1 > 0) {
+  // z0 at the double root z2 = z3 (the fixed point of the separatrix: the straight rod along
+  // the force, or a helix on it): z stays at z0 for all s, and u0 would be infinite.
+  stationary_ = !modulus_.periodic() && w2 == 0 && r.z2_minus_z1 > 0;
+  if (stationary_) {
+    u0_ = T(0);
+  } else if (r.z2_minus_z1 > 0) {
     const T sin2 = -w1 / r.z2_minus_z1, cos2 = w2 / r.z2_minus_z1;
     const T F_phi0 = sqrt(sin2) * detail::carlson_rf<T>(cos2, r.m1 + r.m * cos2, T(1));
     u0_ = (P > 0) ? T(-F_phi0) : F_phi0;
@@ -313,7 +325,7 @@ ClosedFormRod<T>::ClosedFormRod(const RodParameters<T>& parameters)
   }
   if (modulus_.periodic()) {
     const auto complete = detail::carlson_rf_rj<T, 2>(
-        T(0), r.m1, T(1), {A_ != 0 ? one_minus_n1_ : T(1), B_ != 0 ? one_minus_n2_ : T(1)});
+        T(0), r.m1, T(1), {!is_zero(A_) ? one_minus_n1_ : T(1), !is_zero(B_) ? one_minus_n2_ : T(1)});
     cpl_pix1_ = complete.rj[0] / 3;
     cpl_pix2_ = complete.rj[1] / 3;
   } else {
@@ -322,10 +334,18 @@ ClosedFormRod<T>::ClosedFormRod(const RodParameters<T>& parameters)
   phase0_ = phase(u0_);
 
   // M(0) and d3(0) for the position formulas.
-  const Height h0 = height(phase0_.at_u);
-  const RodState<T> s0 = frame_state(T(0), p_.alpha0, h0, p_.gamma0, phase0_.at_u);
+  const RodState<T> s0 = stationary_ ? stationary_frame(T(0))
+                                     : frame_state(T(0), p_.alpha0, height(phase0_.at_u), p_.gamma0, phase0_.at_u);
   M0_ = s0.M;
   d30_ = s0.d3;
+}
+
+template <class T>
+RodState<T> ClosedFormRod<T>::stationary_frame(const T& s) const {
+  // sn^2 = 1, cn = 0 puts z at z2 = z0; dn = 0 (sech at u = infinity) makes beta' = 0.
+  const JacobiValues<T> at_fixed_point{T(1), T(0), T(0)};
+  const Height h = height(at_fixed_point);
+  return frame_state(s, p_.alpha0 + alpha_rate(h) * s, h, p_.gamma0 + gamma_rate(h) * s, at_fixed_point);
 }
 
 template <class T>
@@ -353,14 +373,14 @@ typename ClosedFormRod<T>::Phase ClosedFormRod<T>::phase(const T& u) const {
   const T sn2 = sn * sn, cn2 = cn * cn;
   const T p1 = (r.one_minus_z2 + r.z2_minus_z1 * cn2) / r.one_minus_z1;  // 1 - n1 sn^2
   const T p2 = (r.one_plus_z1 + r.z2_minus_z1 * sn2) / r.one_plus_z1;    // 1 - n2 sn^2
-  const bool need1 = A_ != 0, need2 = B_ != 0 && !n_form_;
+  const bool need1 = !is_zero(A_), need2 = !is_zero(B_) && !n_form_;
   const auto v = detail::carlson_rf_rj<T, 3>(cn2, dn * dn, T(1),
                                              {T(1), need1 ? p1 : T(1), need2 ? p2 : T(1)});
   const T D_complete = modulus_.periodic() ? modulus_.D() : T(0);
   out.D = sn3 * v.rj[0] / 3 + 2 * periods * D_complete;
   out.pix1 = need1 ? T(sn3 * v.rj[1] / 3 + 2 * periods * cpl_pix1_) : T(0);
   out.pix2 = need2 ? T(sn3 * v.rj[2] / 3 + 2 * periods * cpl_pix2_) : T(0);
-  if (B_ != 0 && n_form_) {
+  if (!is_zero(B_) && n_form_) {
     // v = u - K reduced from the values at r (DLMF 22.4.3): sn(r -+ K) = -+ cd r, ...
     const T kp = modulus_.kprime();
     const bool upper = sn >= 0;
@@ -380,16 +400,16 @@ template <class T>
 T ClosedFormRod<T>::alpha_rate(const Height& h) const {
   // (Mz - M3 z)/(1 - z^2) = A/(1 - z) + B/(1 + z); a zero coefficient drops its pole.
   T rate(0);
-  if (A_ != 0) rate += A_ / (h.sqrt_one_minus_z * h.sqrt_one_minus_z);
-  if (B_ != 0) rate += B_ / (h.sqrt_one_plus_z * h.sqrt_one_plus_z);
+  if (!is_zero(A_)) rate += A_ / (h.sqrt_one_minus_z * h.sqrt_one_minus_z);
+  if (!is_zero(B_)) rate += B_ / (h.sqrt_one_plus_z * h.sqrt_one_plus_z);
   return rate;
 }
 
 template <class T>
 T ClosedFormRod<T>::gamma_rate(const Height& h) const {
   T rate = (1 / p_.twist_ratio - 1) * p_.M3;
-  if (A_ != 0) rate -= A_ / (h.sqrt_one_minus_z * h.sqrt_one_minus_z);
-  if (B_ != 0) rate += B_ / (h.sqrt_one_plus_z * h.sqrt_one_plus_z);
+  if (!is_zero(A_)) rate -= A_ / (h.sqrt_one_minus_z * h.sqrt_one_minus_z);
+  if (!is_zero(B_)) rate += B_ / (h.sqrt_one_plus_z * h.sqrt_one_plus_z);
   return rate;
 }
 
@@ -415,8 +435,8 @@ RodState<T> ClosedFormRod<T>::frame_state(const T& s, const T& alpha, const Heig
   // z' = 2 (z2 - z1) lambda sn cn dn, each factor sqrt(z2 - z1) cn / sqrt(1 - z) etc. bounded.
   const CubicRoots<T>& r = roots_;
   T alpha_sinb(0);
-  if (A_ != 0) alpha_sinb += A_ * h.sqrt_one_plus_z / h.sqrt_one_minus_z;
-  if (B_ != 0) alpha_sinb += B_ * h.sqrt_one_minus_z / h.sqrt_one_plus_z;
+  if (!is_zero(A_)) alpha_sinb += A_ * h.sqrt_one_plus_z / h.sqrt_one_minus_z;
+  if (!is_zero(B_)) alpha_sinb += B_ * h.sqrt_one_minus_z / h.sqrt_one_plus_z;
   T beta_rate(0);
   if (r.z2_minus_z1 > 0) {
     const T sqrt_delta = sqrt(r.z2_minus_z1);
@@ -435,7 +455,7 @@ bool ClosedFormRod<T>::weak_force(const T& s) const {
   using std::abs;
   using std::sqrt;
   const T reach = std::max<T>(T(1), abs(s));
-  return p_.F * reach * 1000 < sqrt(M0_.squaredNorm());
+  return p_.F * reach * 1e6 < sqrt(M0_.squaredNorm());
 }
 
 template <class T>
@@ -465,9 +485,9 @@ RodState<T> ClosedFormRod<T>::angles_and_frame(const T& s, const Phase& ph) cons
   const Height h = height(ph.at_u);
   // I1 = int ds/(1 - z), I2 = int ds/(1 + z) (CLOSED_FORM_NOTES.md 5).
   T A_I1(0), B_I2(0);
-  if (A_ != 0)
+  if (!is_zero(A_))
     A_I1 = A_ * (s + r.z2_minus_z1 * (ph.pix1 - phase0_.pix1) / (lambda_ * r.one_minus_z1)) / r.one_minus_z1;
-  if (B_ != 0) {
+  if (!is_zero(B_)) {
     if (n_form_) {
       const T cN = r.F_z3_minus_z2 * N_ / (r.one_plus_z2 * r.F_z3_plus_one);
       B_I2 = B_ * (s / r.one_plus_z2 + cN * (ph.pix2 - phase0_.pix2) / lambda_);
@@ -493,16 +513,25 @@ RodState<T> ClosedFormRod<T>::state(const T& s) const {
     st.R = s * d30_;
     return st;
   }
-  const Phase ph = phase(lambda_ * s + u0_);
-  RodState<T> st = angles_and_frame(s, ph);
-  // Position: R_Z = z1 s + (z2 - z1)/lambda [D(am u) - D(am u0)]; across Z from M + R x F = M(0).
-  const T RZ = r.z1 * s + r.z2_minus_z1 * (ph.D - phase0_.D) / lambda_;
+  RodState<T> st;
+  T RZ;
+  if (stationary_) {
+    st = stationary_frame(s);
+    RZ = r.z2 * s;
+  } else {
+    // R_Z = z1 s + (z2 - z1)/lambda [D(am u) - D(am u0)]; across Z from M + R x F = M(0) below.
+    const Phase ph = phase(lambda_ * s + u0_);
+    st = angles_and_frame(s, ph);
+    RZ = r.z1 * s + r.z2_minus_z1 * (ph.D - phase0_.D) / lambda_;
+  }
   if (p_.F > 0 && !weak_force(s)) {
     st.R = Vec3<T>((st.M[1] - M0_[1]) / p_.F, (M0_[0] - st.M[0]) / p_.F, RZ);
   } else if (p_.F > 0) {
     // Weak force: (M(0) - M(s))/F would lose log10(|M|/(F s)) digits; integrate d3 across Z
     // with a fixed Gauss-Legendre rule on pieces short against the turning rate |M| + lambda.
-    const auto d3_at = [&](const T& sigma) { return angles_and_frame(sigma, phase(lambda_ * sigma + u0_)).d3; };
+    const auto d3_at = [&](const T& sigma) {
+      return stationary_ ? stationary_frame(sigma).d3 : angles_and_frame(sigma, phase(lambda_ * sigma + u0_)).d3;
+    };
     st.R = Vec3<T>(fixed_quadrature([&](const T& sigma) { return d3_at(sigma)[0]; }, s),
                    fixed_quadrature([&](const T& sigma) { return d3_at(sigma)[1]; }, s), RZ);
   } else {

@@ -119,6 +119,17 @@ double to_double(const T& x) {
   return ScalarTraits<T>::to_double(x);
 }
 
+/// True when x is exactly zero with all its derivative parts: a term skipped because its
+/// coefficient "is zero" must not drop a derivative that a Jet carries through a zero value.
+template <class T>
+bool is_zero(const T& x) {
+  if constexpr (IsJet<T>::value) {
+    return x.a == 0 && x.v.isZero();
+  } else {
+    return x == 0;
+  }
+}
+
 /// True when the value part is finite (Jets: the value part only).
 template <class T>
 bool is_finite(const T& x) {
