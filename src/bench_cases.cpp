@@ -1,5 +1,6 @@
 // The core benchmarks, registered programmatically (see bench_cases.hpp).
 #include "bench_cases.hpp"
+#include "kirchhoff/paper_example.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -51,22 +52,7 @@ void shoot_at_length(benchmark::State& state) {
 
 
 /// The paper's problem (Sec. 4, Table 1) at L = 10 from the paper's start (M3, P) = (-2, -2).
-ProblemSpec paper_problem_l10() {
-  const auto d = [](const char* t) { return Decimal(t, std::stod(t)); };
-  ProblemSpec spec;
-  spec.kind = ProblemKind::ClampedLoaded;
-  spec.rod.length = kPaperLength;
-  spec.rod.young_modulus = d("3.89e10");
-  spec.rod.poisson_ratio = d("0.25");
-  spec.rod.radius = d("0.005");
-  spec.left_position = {d("0"), d("0"), d("0")};
-  spec.left_d1 = {d("0"), d("0"), d("1")};
-  spec.left_d2 = {d("1"), d("0"), d("0")};
-  spec.right_force = Decimal3{d("0"), d("0"), d("-2")};
-  spec.right_moment = Decimal3{d("0"), d("0"), d("5")};
-  spec.start = {{"M3", d("-2")}, {"P", d("-2")}};
-  return spec;
-}
+ProblemSpec paper_problem_l10() { return paper_example("10", "-2", "-2"); }
 
 SolveOptions solve_options(std::vector<std::string> stages, double tolerance) {
   SolveOptions options;

@@ -8,23 +8,14 @@
 #include <string>
 #include <vector>
 
+#include "kirchhoff/paper_example.hpp"
 #include "kirchhoff/solver.hpp"
 
 namespace kirchhoff {
 namespace {
 
 ProblemSpec paper_problem(double length, double M3, double P) {
-  ProblemSpec spec;
-  spec.kind = ProblemKind::ClampedLoaded;
-  spec.rod.length = length;
-  spec.rod.young_modulus = Decimal(3.89e10);
-  spec.rod.poisson_ratio = Decimal(0.25);
-  spec.rod.radius = Decimal(0.005);
-  spec.left_position = {0.0, 0.0, 0.0};
-  spec.left_d1 = {0.0, 0.0, 1.0};
-  spec.left_d2 = {1.0, 0.0, 0.0};
-  spec.right_force = Decimal3{0.0, 0.0, -2.0};
-  spec.right_moment = Decimal3{0.0, 0.0, 5.0};
+  ProblemSpec spec = paper_example(std::to_string(length), "0", "0");
   spec.start = {{"M3", Decimal(M3)}, {"P", Decimal(P)}};
   return spec;
 }
@@ -218,6 +209,24 @@ TEST(ClampedClamped, HalfCircleUnderEndMoment) {
   ASSERT_TRUE(s.IsSolutionUsable()) << s.BriefReport();
   const std::vector<double> expect{0, 0, 0, 0, k, 0};
   for (int i = 0; i < 6; ++i) EXPECT_NEAR(s.unknowns[i], expect[i], 1e-9) << i;
+}
+
+TEST(ClampedClamped, HelixUnderPureMoment) {
+  // F = 0: M is constant and the rod is a helix about it (the exact F = 0 closed form); generated
+  // from its left-end moment, then solved back from the right end's position and frame.
+  const ProblemSpec base = scaled_problem(ProblemKind::ClampedClamped, 6.0);
+  const std::vector<double> truth{0, 0, 0, 0.0, 0.6, 0.8};
+  const ForwardRod rod = forward(base, truth);
+  ProblemSpec spec = base;
+  spec.right_position = dec3(rod.right.position);
+  spec.right_d1 = dec3(rod.right.d1);
+  spec.right_d2 = dec3(rod.right.d2);
+  const char* names[] = {"force_x", "force_y", "force_z", "moment_x", "moment_y", "moment_z"};
+  const std::vector<double> start{0.01, -0.01, 0.01, 0.02, 0.65, 0.75};
+  for (int i = 0; i < 6; ++i) spec.start[names[i]] = Decimal(start[i]);
+  const SolveSummary<double> s = solve<double>(spec, options({"ceres", "polish"}, 1e-10));
+  ASSERT_TRUE(s.IsSolutionUsable()) << s.BriefReport();
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(s.unknowns[i], truth[i], 1e-8) << names[i];
 }
 
 TEST(ClampedPosition, ReportsTheOneDimensionalFamily) {

@@ -15,6 +15,7 @@
 
 #include "cli/cli_support.hpp"
 #include "cli/commands.hpp"
+#include "kirchhoff/paper_example.hpp"
 #include "kirchhoff/solver.hpp"
 #include "plot/plot_rods.hpp"
 
@@ -46,25 +47,7 @@ const PaperColumn kTable1[] = {
     {"30", 30, "-0.262", "0.375", 0.2223, "-0.2618", "0.3753", 220, 0.5},
 };
 
-Decimal dec(const char* text) { return Decimal(text, std::stod(text)); }
-
-/// The paper's hair (Sec. 4): E = 3.89e10, nu = 0.25, r = 0.005; left clamp at the origin with
-/// d1 = (0,0,1), d2 = (1,0,0); right force (0,0,-2), moment (0,0,5).
-ProblemSpec paper_spec(const PaperColumn& c) {
-  ProblemSpec spec;
-  spec.kind = ProblemKind::ClampedLoaded;
-  spec.rod.length = dec(c.length);
-  spec.rod.young_modulus = dec("3.89e10");
-  spec.rod.poisson_ratio = dec("0.25");
-  spec.rod.radius = dec("0.005");
-  spec.left_position = {dec("0"), dec("0"), dec("0")};
-  spec.left_d1 = {dec("0"), dec("0"), dec("1")};
-  spec.left_d2 = {dec("1"), dec("0"), dec("0")};
-  spec.right_force = Decimal3{dec("0"), dec("0"), dec("-2")};
-  spec.right_moment = Decimal3{dec("0"), dec("0"), dec("5")};
-  spec.start = {{"M3", dec(c.start_m3)}, {"P", dec(c.start_p)}};
-  return spec;
-}
+ProblemSpec paper_spec(const PaperColumn& c) { return paper_example(c.length, c.start_m3, c.start_p); }
 
 template <class T>
 double distance(const std::vector<T>& a, const std::vector<T>& b) {
@@ -199,6 +182,7 @@ int run_paper(const PaperCommandOptions& options) {
     nlohmann::ordered_json column{
         {"L", c.length_value},
         {"start", {{"M3", start[0]}, {"P", start[1]}}},
+        {"cost_at_start_with_P_negated", problem.cost({start[0], -start[1]})},
         {"paper", {{"cost_at_start", c.start_cost},
                    {"end", {{"M3", std::stod(c.end_m3)}, {"P", std::stod(c.end_p)}}},
                    {"evaluations", c.evaluations},
@@ -225,6 +209,8 @@ int run_paper(const PaperCommandOptions& options) {
     row("start (M3, P)").push_back(std::string("(") + c.start_m3 + ", " + c.start_p + ")");
     row("f at start: paper").push_back(fmt(c.start_cost, "%.4g"));
     row("f at start: ours").push_back(fmt(problem.cost(start), "%.4g"));
+    // The printed f at the starts of L = 20, 30 is ours at (M3, -P): a sign slip in the table.
+    row("f at (M3, -P): ours").push_back(fmt(problem.cost({start[0], -start[1]}), "%.4g"));
     row("end (M3, P): paper").push_back(std::string("(") + c.end_m3 + ", " + c.end_p + ")");
     row("end (M3, P): double").push_back("(" + fmt(ours.unknowns[0], "%.8f") + ", " + fmt(ours.unknowns[1], "%.8f") + ")");
     row("f at end: double").push_back(fmt(to_double(ours.cost), "%.2e"));

@@ -12,6 +12,7 @@
 #include <array>
 #include <cstddef>
 #include <stdexcept>
+#include <type_traits>
 
 #include "kirchhoff/scalar.hpp"
 
@@ -46,6 +47,26 @@ T carlson_rc1p(const T& e, const T& series_limit = T(1) / 64) {
   return (log1p(r) - log1p(-r)) / (2 * r);
 }
 
+/// (eps/4)^(-1/8) at the current precision of T, computed once per precision and thread (a pow
+/// at 256 bits costs as much as a third of a state evaluation).
+template <class T>
+const T& duplication_scale() {
+  using std::pow;
+  const auto compute = [] { return T(pow(ScalarTraits<T>::epsilon() / 4, T(-1) / 8)); };
+  if constexpr (std::is_floating_point_v<T> || IsJet<T>::value) {
+    static const T scale = compute();
+    return scale;
+  } else {
+    thread_local int bits = -1;
+    thread_local T scale;
+    if (bits != ScalarTraits<T>::bits()) {
+      scale = compute();
+      bits = ScalarTraits<T>::bits();
+    }
+    return scale;
+  }
+}
+
 /// RF(x, y, z) and RJ(x, y, z, p_k) for x, y, z >= 0 (at most one of them zero) and p_k > 0.
 template <class T, std::size_t N>
 struct CarlsonValues {
@@ -58,14 +79,12 @@ CarlsonValues<T, N> carlson_rf_rj(T x, T y, T z, std::array<T, N> p) {
   using std::abs;
   using std::log;
   using std::log1p;
-  using std::pow;
   using std::sqrt;
-  const T eps = ScalarTraits<T>::epsilon();
   const T x0 = x, y0 = y, z0 = z;
   const T af0 = (x + y + z) / 3;
   T af = af0;
   // Series of degree 7: truncation below eps once 4^-n Q < A with Q = (eps)^(-1/8) * spread.
-  const T qscale = pow(eps / 4, T(-1) / 8);
+  const T& qscale = duplication_scale<T>();
   const T series_limit = 1 / qscale;  // (eps/4)^(1/8): at most 8 terms of the RC series
   T qf = qscale * std::max({abs(af - x), abs(af - y), abs(af - z)});
   std::array<T, N> aj0, aj, delta, rc_sum, qj;
@@ -89,10 +108,17 @@ CarlsonValues<T, N> carlson_rf_rj(T x, T y, T z, std::array<T, N> p) {
     const auto root = [](const T& v) { return v == 0 ? T(0) : T(sqrt(v)); };
     const T sx = root(x), sy = root(y), sz = root(z);
     const T lambda = sx * sy + sx * sz + sy * sz;
+    const T fourn_cubed = fourn * fourn * fourn;
     for (std::size_t k = 0; k < N; ++k) {
       const T sp = sqrt(p[k]);
       const T dn = (sp + sx) * (sp + sy) * (sp + sz);
-      const T e = delta[k] / (fourn * fourn * fourn * dn * dn);
+      if (is_zero(delta[k])) {  // p = x, y or z (RD rides along as RJ(x, y, z, z)): RC(1, 1) = 1
+        rc_sum[k] += 1 / (fourn * dn);
+        p[k] = (p[k] + lambda) / 4;
+        aj[k] = (aj[k] + lambda) / 4;
+        continue;
+      }
+      const T e = delta[k] / (fourn_cubed * dn * dn);
       if (e < T(-0.5) && e > T(-1.5)) {
         // b = 1 + e directly, without cancellation (as Boost.Math does): duplication of RJ
         // itself; 0 < b < 1/2 here, and RC(1, b) = atanh(t)/t = (2 log1p(t) - log b)/(2t) with
