@@ -122,8 +122,8 @@ TEST(ClosedForm, InvariantsAlongTheRod) {
   }
 }
 
-/// d_i' = kappa x d_i, M' = F x d3, R' = d3 at 256 bits by a central difference with h = 1e-40
-/// (truncation h^2 ~ 1e-80, rounding eps/h ~ 1e-37).
+/// d_i' = kappa x d_i, M' = F x d3, R' = d3 at 256 bits by a central difference with h = 1e-30
+/// (truncation h^2 ~ 1e-60, rounding ~ eps |R| / (F h) ~ 1e-45).
 TEST(ClosedForm, FrameEquationsHoldAt256Bits) {
   MpfrPrecisionGuard guard(256);
   std::mt19937 g(5);
@@ -132,18 +132,18 @@ TEST(ClosedForm, FrameEquationsHoldAt256Bits) {
     const RodParameters<Mpfr> p{Mpfr(pd.twist_ratio), Mpfr(pd.F), Mpfr(pd.Mz), Mpfr(pd.M3), Mpfr(pd.P),
                                 Mpfr(pd.z0), Mpfr(pd.alpha0), Mpfr(pd.gamma0)};
     const ClosedFormRod<Mpfr> rod(p);
-    const Mpfr s(7.3), h("1e-40");
+    const Mpfr s(7.3), h("1e-30");
     const RodState<Mpfr> a = rod.state(s - h), b = rod.state(s + h), c = rod.state(s);
     const Vec3<Mpfr> kappa = c.kappa[0] * c.d1 + c.kappa[1] * c.d2 + c.kappa[2] * c.d3;
     const Vec3<Mpfr> F(Mpfr(0), Mpfr(0), p.F);
     const auto err = [&](const Vec3<Mpfr>& num, const Vec3<Mpfr>& ana) {
       return to_double(Mpfr((num / (2 * h) - ana).norm()));
     };
-    EXPECT_LT(err(b.d1 - a.d1, kappa.cross(c.d1)), 1e-35);
-    EXPECT_LT(err(b.d2 - a.d2, kappa.cross(c.d2)), 1e-35);
-    EXPECT_LT(err(b.d3 - a.d3, kappa.cross(c.d3)), 1e-35);
-    EXPECT_LT(err(b.M - a.M, F.cross(c.d3)), 1e-35);
-    EXPECT_LT(err(b.R - a.R, c.d3), 1e-35);
+    EXPECT_LT(err(b.d1 - a.d1, kappa.cross(c.d1)), 1e-40);
+    EXPECT_LT(err(b.d2 - a.d2, kappa.cross(c.d2)), 1e-40);
+    EXPECT_LT(err(b.d3 - a.d3, kappa.cross(c.d3)), 1e-40);
+    EXPECT_LT(err(b.M - a.M, F.cross(c.d3)), 1e-40);
+    EXPECT_LT(err(b.R - a.R, c.d3), 1e-40);
   }
 }
 

@@ -93,7 +93,7 @@ class ClosedFormRod {
   /// incomplete integrals that depend on u (D(am u), (Pi(n; am u) - u)/n for n1 and n2 or N).
   struct Phase {
     JacobiValues<T> at_u;
-    T D, pix1, pix2;
+    T D, pix1, pi2;  ///< D(am u), (Pi(n1; am u) - u)/n1, Pi(n2; am u)
   };
   Phase phase(const T& u) const;
   /// z, sqrt(1 - z), sqrt(1 + z) with the sign continued through z = +-1 where the pole there is
@@ -125,11 +125,11 @@ class ClosedFormRod {
   T H_, lambda_, u0_;
   T A_, B_;                  ///< (Mz - M3)/2, (Mz + M3)/2; A = 0 when z2 = 1, B = 0 when z1 = -1
   bool signed_at_top_ = false, signed_at_bottom_ = false;  ///< removable poles reached
-  bool n_form_ = false;      ///< I2 through Pi(N; am(u - K)) (no cancellation as z1 -> -1)
   bool stationary_ = false;  ///< z0 at the double root z2 = z3: z = z0 for all s
-  T n1_, n2_, N_;            ///< characteristics of Pi for I1, I2 (n2 form) or I2 (N form)
-  T one_minus_n1_, one_minus_n2_, one_minus_N_;
-  T cpl_pix1_, cpl_pix2_;    ///< complete (Pi(n) - K)/n = RJ(0, m1, 1, 1 - n)/3
+  T n1_, one_minus_n1_;      ///< characteristic of Pi for I1
+  T N_{0}, one_minus_N_{0};  ///< A&S 17.7.15's characteristic for I2
+  T pi2_c1_{0}, pi2_c2_{1}, pi2_c3_{0}, sqrt_nu_N_{0};  ///< its coefficients
+  T cpl_pix1_, cpl_pi2_;     ///< complete RJ(0, m1, 1, 1 - n1)/3 and complete Pi(n2)
   Phase phase0_;             ///< phase at u0
   Vec3<T> M0_, d30_;         ///< M(0) and d3(0) in XYZ (the position formulas use them)
   EllipticModulus<T> modulus_;
@@ -311,25 +311,33 @@ ClosedFormRod<T>::ClosedFormRod(const RodParameters<T>& parameters)
   // Characteristics: 1 - z = (1 - z1)(1 - n1 sn^2), 1 + z = (1 + z1)(1 - n2 sn^2).
   n1_ = r.z2_minus_z1 / r.one_minus_z1;
   one_minus_n1_ = r.one_minus_z2 / r.one_minus_z1;
-  // I2 by Pi(n2) cancels like |n2| as z1 -> -1; there use v = u - K, where
-  // 1/(1 + z) = dn^2(v) / ((1 + z2)(1 - N sn^2(v))), N = m (1 + z3)/(1 + z2) in [m, 1).
-  n_form_ = modulus_.periodic() && r.one_plus_z1 < r.z2_minus_z1 / 2 && r.one_plus_z1 > 0;
-  if (n_form_) {
-    N_ = r.z2_minus_z1 * r.F_z3_plus_one / (r.F_z3_minus_z1 * r.one_plus_z2);
-    one_minus_N_ = r.one_plus_z1 * r.F_z3_minus_z2 / (r.F_z3_minus_z1 * r.one_plus_z2);
-    n2_ = N_;
-    one_minus_n2_ = one_minus_N_;
+  // I2 through Pi(n2), n2 = -nu = -(z2 - z1)/(1 + z1) <= 0. F + n2 (...) would cancel like |n2|
+  // as z1 -> -1; A&S 17.7.15 maps it to N = (m + nu)/(1 + nu) in [m, 1) at the same amplitude,
+  // with terms of one sign: Pi(n2) = c1 Pi(N) + c2 F + c3 atan(sqrt(nu N) sn cn / dn).
+  const T nu = r.z2_minus_z1 / r.one_plus_z1;
+  if (is_zero(nu)) {
+    pi2_c1_ = pi2_c3_ = T(0);
+    pi2_c2_ = T(1);
+    N_ = one_minus_N_ = T(0);
   } else {
-    n2_ = -r.z2_minus_z1 / r.one_plus_z1;
-    one_minus_n2_ = r.one_plus_z2 / r.one_plus_z1;
+    using std::sqrt;
+    const T m_nu = r.m + nu, one_nu = 1 + nu;
+    N_ = m_nu / one_nu;
+    one_minus_N_ = r.m1 / one_nu;
+    pi2_c1_ = nu * r.m1 / (one_nu * m_nu);
+    pi2_c2_ = r.m / m_nu;
+    pi2_c3_ = sqrt(nu / (m_nu * one_nu));
+    sqrt_nu_N_ = sqrt(nu * N_);
   }
+  const bool with_N = !is_zero(B_) && !is_zero(pi2_c1_);
   if (modulus_.periodic()) {
     const auto complete = detail::carlson_rf_rj<T, 2>(
-        T(0), r.m1, T(1), {!is_zero(A_) ? one_minus_n1_ : T(1), !is_zero(B_) ? one_minus_n2_ : T(1)});
+        T(0), r.m1, T(1), {!is_zero(A_) ? one_minus_n1_ : T(1), with_N ? one_minus_N_ : T(1)});
     cpl_pix1_ = complete.rj[0] / 3;
-    cpl_pix2_ = complete.rj[1] / 3;
+    // Complete Pi(n2) = c1 (K + N RJ(0, m1, 1, 1 - N)/3) + c2 K (the atan term is 0 at pi/2).
+    cpl_pi2_ = pi2_c1_ * (modulus_.K() + N_ * complete.rj[1] / 3) + pi2_c2_ * modulus_.K();
   } else {
-    cpl_pix1_ = cpl_pix2_ = T(0);
+    cpl_pix1_ = cpl_pi2_ = T(0);
   }
   phase0_ = phase(u0_);
 
@@ -370,28 +378,23 @@ typename ClosedFormRod<T>::Phase ClosedFormRod<T>::phase(const T& u) const {
   const T &sn = red.at_r.sn, &cn = red.at_r.cn, &dn = red.at_r.dn;
   const T sn3 = sn * sn * sn;
   const T periods = T(static_cast<double>(red.period));
-  const T sn2 = sn * sn, cn2 = cn * cn;
+  const T cn2 = cn * cn;
   const T p1 = (r.one_minus_z2 + r.z2_minus_z1 * cn2) / r.one_minus_z1;  // 1 - n1 sn^2
-  const T p2 = (r.one_plus_z1 + r.z2_minus_z1 * sn2) / r.one_plus_z1;    // 1 - n2 sn^2
-  const bool need1 = !is_zero(A_), need2 = !is_zero(B_) && !n_form_;
+  const T pN = one_minus_N_ + N_ * cn2;  // 1 - N sn^2, a sum of non-negative terms
+  const bool need1 = !is_zero(A_), need2 = !is_zero(B_), with_N = need2 && !is_zero(pi2_c1_);
   const auto v = detail::carlson_rf_rj<T, 3>(cn2, dn * dn, T(1),
-                                             {T(1), need1 ? p1 : T(1), need2 ? p2 : T(1)});
+                                             {T(1), need1 ? p1 : T(1), with_N ? pN : T(1)});
   const T D_complete = modulus_.periodic() ? modulus_.D() : T(0);
   out.D = sn3 * v.rj[0] / 3 + 2 * periods * D_complete;
   out.pix1 = need1 ? T(sn3 * v.rj[1] / 3 + 2 * periods * cpl_pix1_) : T(0);
-  out.pix2 = need2 ? T(sn3 * v.rj[2] / 3 + 2 * periods * cpl_pix2_) : T(0);
-  if (!is_zero(B_) && n_form_) {
-    // v = u - K reduced from the values at r (DLMF 22.4.3): sn(r -+ K) = -+ cd r, ...
-    const T kp = modulus_.kprime();
-    const bool upper = sn >= 0;
-    const T sn_v = upper ? T(-cn / dn) : T(cn / dn);
-    const T cn_v = upper ? T(kp * sn / dn) : T(-kp * sn / dn);
-    const T dn_v = kp / dn;
-    const T periods_v = T(static_cast<double>(upper ? red.period : red.period - 1));
-    const T one_plus_z = r.one_plus_z1 + r.z2_minus_z1 * sn2;
-    const T pN = one_plus_z * dn_v * dn_v / r.one_plus_z2;  // 1 - N sn^2(v)
-    const auto w = detail::carlson_rf_rj<T, 1>(cn_v * cn_v, dn_v * dn_v, T(1), {pN});
-    out.pix2 = sn_v * sn_v * sn_v * w.rj[0] / 3 + 2 * periods_v * cpl_pix2_;
+  if (need2) {
+    using std::atan;
+    // Pi(n2; am u) = 2 j Pi(n2) + c1 Pi(N; phi_r) + c2 F(phi_r) + c3 atan(sqrt(nu N) sn cn / dn).
+    const T pi_N = with_N ? T(red.r + N_ * sn3 * v.rj[2] / 3) : T(0);
+    const T turn = is_zero(pi2_c3_) ? T(0) : T(pi2_c3_ * atan(sqrt_nu_N_ * sn * cn / dn));
+    out.pi2 = 2 * periods * cpl_pi2_ + pi2_c1_ * pi_N + pi2_c2_ * red.r + turn;
+  } else {
+    out.pi2 = T(0);
   }
   return out;
 }
@@ -488,12 +491,7 @@ RodState<T> ClosedFormRod<T>::angles_and_frame(const T& s, const Phase& ph) cons
   if (!is_zero(A_))
     A_I1 = A_ * (s + r.z2_minus_z1 * (ph.pix1 - phase0_.pix1) / (lambda_ * r.one_minus_z1)) / r.one_minus_z1;
   if (!is_zero(B_)) {
-    if (n_form_) {
-      const T cN = r.F_z3_minus_z2 * N_ / (r.one_plus_z2 * r.F_z3_plus_one);
-      B_I2 = B_ * (s / r.one_plus_z2 + cN * (ph.pix2 - phase0_.pix2) / lambda_);
-    } else {
-      B_I2 = B_ * (s - r.z2_minus_z1 * (ph.pix2 - phase0_.pix2) / (lambda_ * r.one_plus_z1)) / r.one_plus_z1;
-    }
+    B_I2 = B_ * (ph.pi2 - phase0_.pi2) / (lambda_ * r.one_plus_z1);
   }
   const T alpha = p_.alpha0 + A_I1 + B_I2;
   const T gamma = p_.gamma0 + (1 / p_.twist_ratio - 1) * p_.M3 * s - A_I1 + B_I2;
