@@ -430,7 +430,8 @@ RodState<T> ClosedFormRod<T>::frame_state(const T& s, const T& alpha, const Heig
   st.gamma = gamma;
   const T sb = h.sqrt_one_minus_z * h.sqrt_one_plus_z, cb = h.z;
   st.beta = atan2(sb, cb);
-  const T ca = cos(alpha), sa = sin(alpha), cg = cos(gamma), sg = sin(gamma);
+  const auto [sa, ca] = sincos(alpha);
+  const auto [sg, cg] = sincos(gamma);
   st.d1 = Vec3<T>(ca * cb * cg - sa * sg, sa * cb * cg + ca * sg, -sb * cg);
   st.d2 = Vec3<T>(-ca * cb * sg - sa * cg, -sa * cb * sg + ca * cg, sb * sg);
   st.d3 = Vec3<T>(ca * sb, sa * sb, cb);

@@ -129,8 +129,8 @@ class EllipticModulus {
     using std::cos;
     using std::sin;
     using std::sqrt;
-    const T v = u * agm_;
-    T sn = sin(v), cn = cos(v), dn(1);
+    auto [sn, cn] = sincos(T(u * agm_));
+    T dn(1);
     if (sn == 0) return {sn, cn, dn};
     T a = cn / sn;
     T c = agm_ * a;

@@ -12,6 +12,7 @@
 #include <limits>
 #include <string>
 #include <type_traits>
+#include <utility>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -134,6 +135,20 @@ bool is_zero(const T& x) {
 template <class T>
 bool is_finite(const T& x) {
   return std::isfinite(to_double(x)) ;
+}
+
+/// sin(x) and cos(x) together (one MPFR call for Mpfr, where each costs as much as ~40 products).
+template <class T>
+std::pair<T, T> sincos(const T& x) {
+  if constexpr (std::is_same_v<T, Mpfr>) {
+    Mpfr s, c;
+    mpfr_sin_cos(s.backend().data(), c.backend().data(), x.backend().data(), MPFR_RNDN);
+    return {s, c};
+  } else {
+    using std::cos;
+    using std::sin;
+    return {sin(x), cos(x)};
+  }
 }
 
 /// Sets the working precision of Mpfr (default for new numbers) for the life of this object.
