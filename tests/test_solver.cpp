@@ -136,26 +136,33 @@ ForwardRod forward(const ProblemSpec& base, const std::vector<double>& x) {
   return {x, p.ends(x).second};
 }
 
-TEST(ClampedClamped, RecoversTheLeftEndOfAGeneratedRod) {
-  const ProblemSpec base = scaled_problem(ProblemKind::ClampedClamped, 3.0);
-  const std::vector<double> truth{0.3, -0.2, 0.5, 0.4, 0.1, -0.3};
+const char* const kForceMomentNames[] = {"force_x", "force_y", "force_z", "moment_x", "moment_y", "moment_z"};
+
+/// The clamped-clamped problem whose right end is that of the rod generated from `truth`.
+ProblemSpec clamped_clamped_problem(const ProblemSpec& base, const std::vector<double>& truth,
+                                    const std::vector<double>& start) {
   const ForwardRod rod = forward(base, truth);
   ProblemSpec spec = base;
   spec.right_position = dec3(rod.right.position);
   spec.right_d1 = dec3(rod.right.d1);
   spec.right_d2 = dec3(rod.right.d2);
+  for (int i = 0; i < 6; ++i) spec.start[kForceMomentNames[i]] = Decimal(start[i]);
+  return spec;
+}
+
+TEST(ClampedClamped, RecoversTheLeftEndOfAGeneratedRod) {
+  const std::vector<double> truth{0.3, -0.2, 0.5, 0.4, 0.1, -0.3};
   // start near the truth (the problem has other, distant solutions)
-  const char* names[] = {"force_x", "force_y", "force_z", "moment_x", "moment_y", "moment_z"};
-  for (int i = 0; i < 6; ++i) spec.start[names[i]] = Decimal(truth[i] * 1.2 + 0.01);
+  std::vector<double> start;
+  for (double t : truth) start.push_back(t * 1.2 + 0.01);
+  const ProblemSpec spec = clamped_clamped_problem(scaled_problem(ProblemKind::ClampedClamped, 3.0), truth, start);
   const SolveSummary<double> s = solve<double>(spec, options({"ceres", "polish"}, 1e-12));
   ASSERT_TRUE(s.IsSolutionUsable()) << s.BriefReport();
-  for (int i = 0; i < 6; ++i) EXPECT_NEAR(s.unknowns[i], truth[i], 1e-9) << names[i];
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(s.unknowns[i], truth[i], 1e-9) << kForceMomentNames[i];
   EXPECT_EQ(s.jacobian_rank, 6);
 }
 
 TEST(ClampedPinned, RecoversTheLeftEndOfAGeneratedRod) {
-  // Zero moment at the right end: M(L) = 0 means M(0) = -R(L) x F... generate with the pinned
-  // problem's own forward map: pick the force, solve for the moment making M(L) = 0 is the test.
   ProblemSpec spec = scaled_problem(ProblemKind::ClampedPinned, 2.0);
   const std::vector<double> force{0.2, 0.1, -0.6};
   // Forward: a rod with left moment m0 has M(L) = m0 - (R(L) - R(0)) x F; iterate the fixed point
@@ -171,8 +178,7 @@ TEST(ClampedPinned, RecoversTheLeftEndOfAGeneratedRod) {
   ASSERT_LT(right.moment.norm(), 1e-10) << "forward rod with a free right end not found";
   spec.right_position = dec3(right.position);
   // start near the truth (the default start lies in another basin for this rod)
-  const char* names[] = {"force_x", "force_y", "force_z", "moment_x", "moment_y", "moment_z"};
-  for (int i = 0; i < 6; ++i) spec.start[names[i]] = Decimal(x[i] * 1.05 + 0.01);
+  for (int i = 0; i < 6; ++i) spec.start[kForceMomentNames[i]] = Decimal(x[i] * 1.05 + 0.01);
   const SolveSummary<double> s = solve<double>(spec, options({"ceres", "polish"}, 1e-12));
   ASSERT_TRUE(s.IsSolutionUsable()) << s.BriefReport();
   const EndState<double> got = BoundaryProblem<double>(spec).ends(s.unknowns).second;
@@ -214,19 +220,12 @@ TEST(ClampedClamped, HalfCircleUnderEndMoment) {
 TEST(ClampedClamped, HelixUnderPureMoment) {
   // F = 0: M is constant and the rod is a helix about it (the exact F = 0 closed form); generated
   // from its left-end moment, then solved back from the right end's position and frame.
-  const ProblemSpec base = scaled_problem(ProblemKind::ClampedClamped, 6.0);
   const std::vector<double> truth{0, 0, 0, 0.0, 0.6, 0.8};
-  const ForwardRod rod = forward(base, truth);
-  ProblemSpec spec = base;
-  spec.right_position = dec3(rod.right.position);
-  spec.right_d1 = dec3(rod.right.d1);
-  spec.right_d2 = dec3(rod.right.d2);
-  const char* names[] = {"force_x", "force_y", "force_z", "moment_x", "moment_y", "moment_z"};
-  const std::vector<double> start{0.01, -0.01, 0.01, 0.02, 0.65, 0.75};
-  for (int i = 0; i < 6; ++i) spec.start[names[i]] = Decimal(start[i]);
+  const ProblemSpec spec = clamped_clamped_problem(scaled_problem(ProblemKind::ClampedClamped, 6.0), truth,
+                                                   {0.01, -0.01, 0.01, 0.02, 0.65, 0.75});
   const SolveSummary<double> s = solve<double>(spec, options({"ceres", "polish"}, 1e-10));
   ASSERT_TRUE(s.IsSolutionUsable()) << s.BriefReport();
-  for (int i = 0; i < 6; ++i) EXPECT_NEAR(s.unknowns[i], truth[i], 1e-8) << names[i];
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(s.unknowns[i], truth[i], 1e-8) << kForceMomentNames[i];
 }
 
 TEST(ClampedPosition, ReportsTheOneDimensionalFamily) {
