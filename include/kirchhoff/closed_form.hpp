@@ -71,7 +71,7 @@ class ClosedFormRod {
   /// States at many s, each O(1).
   std::vector<RodState<T>> states(const std::vector<T>& s) const;
 
-  /// alpha(s), gamma(s) by adaptive Gauss-Kronrod quadrature of eqns 13, 14 (a cross-check).
+  /// alpha(s), gamma(s) by adaptive Gauss-Legendre quadrature of eqns 13, 14 (a cross-check).
   T alpha_by_quadrature(const T& s) const;
   T gamma_by_quadrature(const T& s) const;
   /// R(s) by quadrature of d3 built from the closed-form angles (a cross-check of R).
@@ -89,8 +89,8 @@ class ClosedFormRod {
   bool straight() const { return lambda_ == 0; }
 
  private:
-  /// What state(s) needs of u = lambda s + u0: Jacobi values at u, and the parts of the
-  /// incomplete integrals that depend on u (D(am u), (Pi(n; am u) - u)/n for n1 and n2 or N).
+  /// What state(s) needs of u = lambda s + u0: Jacobi values at u and the incomplete integrals
+  /// there, all from one Carlson loop.
   struct Phase {
     JacobiValues<T> at_u;
     T D, pix1, pi2;  ///< D(am u), (Pi(n1; am u) - u)/n1, Pi(n2; am u)
@@ -126,7 +126,7 @@ class ClosedFormRod {
   T A_, B_;                  ///< (Mz - M3)/2, (Mz + M3)/2; A = 0 when z2 = 1, B = 0 when z1 = -1
   bool signed_at_top_ = false, signed_at_bottom_ = false;  ///< removable poles reached
   bool stationary_ = false;  ///< z0 at the double root z2 = z3: z = z0 for all s
-  T n1_, one_minus_n1_;      ///< characteristic of Pi for I1
+  T one_minus_n1_;           ///< 1 - n1 = (1 - z2)/(1 - z1), n1 the characteristic of Pi for I1
   T N_{0}, one_minus_N_{0};  ///< A&S 17.7.15's characteristic for I2
   T pi2_c1_{0}, pi2_c2_{1}, pi2_c3_{0}, sqrt_nu_N_{0};  ///< its coefficients
   T cpl_pix1_, cpl_pi2_;     ///< complete RJ(0, m1, 1, 1 - n1)/3 and complete Pi(n2)
@@ -309,7 +309,6 @@ ClosedFormRod<T>::ClosedFormRod(const RodParameters<T>& parameters)
   }
 
   // Characteristics: 1 - z = (1 - z1)(1 - n1 sn^2), 1 + z = (1 + z1)(1 - n2 sn^2).
-  n1_ = r.z2_minus_z1 / r.one_minus_z1;
   one_minus_n1_ = r.one_minus_z2 / r.one_minus_z1;
   // I2 through Pi(n2), n2 = -nu = -(z2 - z1)/(1 + z1) <= 0. F + n2 (...) would cancel like |n2|
   // as z1 -> -1; A&S 17.7.15 maps it to N = (m + nu)/(1 + nu) in [m, 1) at the same amplitude,
