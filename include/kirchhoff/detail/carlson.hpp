@@ -20,8 +20,7 @@ namespace kirchhoff::detail {
 
 /// RC(1, 1 + e) for e > -1: atan(sqrt e)/sqrt e, atanh(sqrt -e)/sqrt -e, or their series
 /// sum_k (-e)^k / (2k + 1) for |e| <= series_limit (the common case late in the duplication
-/// loop). With series_limit = (eps/4)^(1/8) the series needs at most 8 terms, which is what makes
-/// it cheaper than atan at every precision (at 256 bits a longer series costs more than MPFR's atan).
+/// loop; the loop passes series_limit from duplication_tolerances()).
 template <class T>
 T carlson_rc1p(const T& e, const T& series_limit = T(1) / 64) {
   using std::abs;
@@ -47,23 +46,34 @@ T carlson_rc1p(const T& e, const T& series_limit = T(1) / 64) {
   return (log1p(r) - log1p(-r)) / (2 * r);
 }
 
-/// (eps/4)^(-1/8) at the current precision of T, computed once per precision and thread (a pow
-/// at 256 bits costs as much as a third of a state evaluation).
+/// The tolerances of the duplication loop at the current precision of T, computed once per
+/// precision and thread (a pow at 256 bits costs as much as a sixth of a state evaluation):
+/// scale = (eps/4)^(-1/8) (series of degree 7), series_limit = (eps/4)^(1/24): below it the RC
+/// series needs at most ~24 terms; against 8 terms (the limit (eps/4)^(1/8)) this takes 5 % fewer
+/// instructions for a state at 256 bits (callgrind), atan/log1p being that much dearer.
 template <class T>
-const T& duplication_scale() {
+struct DuplicationTolerances {
+  T scale, series_limit;
+};
+
+template <class T>
+const DuplicationTolerances<T>& duplication_tolerances() {
   using std::pow;
-  const auto compute = [] { return T(pow(ScalarTraits<T>::epsilon() / 4, T(-1) / 8)); };
+  const auto compute = [] {
+    const T quarter_eps = ScalarTraits<T>::epsilon() / 4;
+    return DuplicationTolerances<T>{T(pow(quarter_eps, T(-1) / 8)), T(pow(quarter_eps, T(1) / 24))};
+  };
   if constexpr (std::is_floating_point_v<T> || IsJet<T>::value) {
-    static const T scale = compute();
-    return scale;
+    static const DuplicationTolerances<T> tolerances = compute();
+    return tolerances;
   } else {
     thread_local int bits = -1;
-    thread_local T scale;
+    thread_local DuplicationTolerances<T> tolerances;
     if (bits != ScalarTraits<T>::bits()) {
-      scale = compute();
+      tolerances = compute();
       bits = ScalarTraits<T>::bits();
     }
-    return scale;
+    return tolerances;
   }
 }
 
@@ -84,8 +94,9 @@ CarlsonValues<T, N> carlson_rf_rj(T x, T y, T z, std::array<T, N> p) {
   const T af0 = (x + y + z) / 3;
   T af = af0;
   // Series of degree 7: truncation below eps once 4^-n Q < A with Q = (eps)^(-1/8) * spread.
-  const T& qscale = duplication_scale<T>();
-  const T series_limit = 1 / qscale;  // (eps/4)^(1/8): at most 8 terms of the RC series
+  const DuplicationTolerances<T>& tolerances = duplication_tolerances<T>();
+  const T& qscale = tolerances.scale;
+  const T& series_limit = tolerances.series_limit;
   T qf = qscale * std::max({abs(af - x), abs(af - y), abs(af - z)});
   std::array<T, N> aj0, aj, delta, rc_sum, qj;
   for (std::size_t k = 0; k < N; ++k) {
