@@ -35,3 +35,8 @@ if(TARGET kirchhoff_io)
   target_compile_definitions(test_io PRIVATE KIRCHHOFF_PROGRAM="$<TARGET_FILE:kirchhoff_cli>")
   add_dependencies(test_io kirchhoff_cli)
 endif()
+
+# The exported package: install to a private prefix, build examples/consumer against it, run it.
+add_test(NAME package_consumer
+  COMMAND sh -c "${CMAKE_COMMAND} --install '${PROJECT_BINARY_DIR}' --prefix '${PROJECT_BINARY_DIR}/consumer-prefix' > /dev/null && ${CMAKE_COMMAND} -S '${PROJECT_SOURCE_DIR}/examples/consumer' -B '${PROJECT_BINARY_DIR}/consumer-build' -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH='${PROJECT_BINARY_DIR}/consumer-prefix' > /dev/null && ${CMAKE_COMMAND} --build '${PROJECT_BINARY_DIR}/consumer-build' > /dev/null && '${PROJECT_BINARY_DIR}/consumer-build/consumer'")
+set_tests_properties(package_consumer PROPERTIES LABELS slow TIMEOUT 600)

@@ -127,7 +127,6 @@ Vec3<T> to_vec3(const Decimal3& v) {
 template <class T>
 T bending_stiffness(const RodSpec& rod) {
   if (!rod.physical()) return T(1);
-  using std::pow;
   const T r = to_scalar<T>(*rod.radius);
   return to_scalar<T>(*rod.young_modulus) * ScalarTraits<T>::pi() * r * r * r * r / 4;
 }
