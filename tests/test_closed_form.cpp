@@ -287,6 +287,9 @@ TEST(ClosedForm, AgreesWithTaylorIntegrationAt256Bits) {
   for (std::size_t k = 0; k < s.size(); ++k) EXPECT_LT(state_difference(rod.state(s[k]), ys[k], p.twist_ratio), 1e-70);
 }
 
+/// Bad parameter sets raise InvalidInput naming the parameter, never a NaN. (z0 outside [z1, z2]
+/// cannot be posed: the roots are found around z0, which Q(z0) = (1 - z0^2) P^2 >= 0 puts between
+/// z1 and z2; |z0| > 1 is the bad case left.)
 TEST(ClosedForm, BadParametersNameTheField) {
   const RodParameters<double> good{0.8, 0.1, -0.26, -0.25, -0.37, 0.0, 0, 0};
   const auto field_of = [](RodParameters<double> p) {
