@@ -317,23 +317,20 @@ double taylor_128_against_256_bits(const std::vector<RawCase>& raws, double leng
   return bits;
 }
 
-TEST(TaylorIvp, Mpfr128ReachesItsPrecision) {
+/// Taylor at 128 bits against 256 bits on the same data: at least `min_bits` agree, and H drifts
+/// by less than 2^max_drift_exponent at 256 bits.
+void expect_taylor_128_reaches(int cases, unsigned seed, double length, double min_bits, int max_drift_exponent) {
   double h_drift = 0;
-  const double bits = taylor_128_against_256_bits(random_cases(3, 31415), 10, h_drift);
-  std::cout << "Taylor 128 bits against 256 bits, L = 10: " << bits << " bits agree; H drift at 256 bits: 2^"
-            << log2_of(h_drift) << "\n";
-  EXPECT_GE(bits, 126);
-  EXPECT_LT(h_drift, std::ldexp(1.0, -248));
+  const double bits = taylor_128_against_256_bits(random_cases(cases, seed), length, h_drift);
+  std::cout << "Taylor 128 bits against 256 bits, L = " << length << ": " << bits
+            << " bits agree; H drift at 256 bits: 2^" << log2_of(h_drift) << "\n";
+  EXPECT_GE(bits, min_bits);
+  EXPECT_LT(h_drift, std::ldexp(1.0, max_drift_exponent));
 }
 
-TEST(TaylorIvp, Mpfr128ReachesItsPrecisionOnALongRod) {
-  double h_drift = 0;
-  const double bits = taylor_128_against_256_bits(random_cases(1, 2718), 100, h_drift);
-  std::cout << "Taylor 128 bits against 256 bits, L = 100: " << bits << " bits agree; H drift at 256 bits: 2^"
-            << log2_of(h_drift) << "\n";
-  EXPECT_GE(bits, 125);
-  EXPECT_LT(h_drift, std::ldexp(1.0, -245));
-}
+TEST(TaylorIvp, Mpfr128ReachesItsPrecision) { expect_taylor_128_reaches(3, 31415, 10, 126, -248); }
+
+TEST(TaylorIvp, Mpfr128ReachesItsPrecisionOnALongRod) { expect_taylor_128_reaches(1, 2718, 100, 125, -245); }
 
 }  // namespace
 }  // namespace kirchhoff
