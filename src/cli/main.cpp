@@ -5,6 +5,8 @@
 #include <new>
 #include <vector>
 
+#include <glog/logging.h>
+
 #include "cli/cli_support.hpp"
 #include "cli/commands.hpp"
 
@@ -47,6 +49,10 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Ceres logs through glog; a residual it cannot evaluate (the solver's own business, reported
+  // in the summary) must not spill warnings onto standard error.
+  google::InitGoogleLogging(argv[0]);
+  FLAGS_minloglevel = google::GLOG_FATAL;
   try {
     return run(argc, argv);
   } catch (const std::bad_alloc&) {
