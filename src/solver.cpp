@@ -266,10 +266,12 @@ std::vector<T> newton_polish(const BoundaryProblem<T>& problem, std::vector<T> x
       for (std::size_t j = 0; j < x.size(); ++j) trial[j] -= t * dx[j];
       std::vector<T> rt;
       ++evals;
-      if (detail::try_residual(problem, trial, rt) && norm(rt) < current) {
+      if (!detail::try_residual(problem, trial, rt)) continue;
+      const T trial_norm = norm(rt);
+      if (trial_norm < current) {
         x = trial;
         r = rt;
-        current = norm(rt);
+        current = trial_norm;
         improved = true;
         break;
       }
@@ -423,9 +425,7 @@ SolveSummary<T> solve(const BoundaryProblem<T>& problem, const BoundaryProblem<d
   if (static_cast<int>(start.size()) != problem.num_unknowns())
     throw InvalidInput("start", "needs one value per unknown");
   std::vector<T> x = start;
-  std::vector<T> r;
-  const bool evaluable = detail::try_residual(problem, x, r);
-  out.initial_cost = evaluable ? detail::half_squared_norm(r) : T(std::numeric_limits<double>::infinity());
+  out.initial_cost = cost_or_infinity(problem, x);
   const T target_cost = T(options.tolerance) * T(options.tolerance) / 2;
 
   for (std::size_t k = 0; k < options.stages.size(); ++k) {
@@ -468,6 +468,7 @@ SolveSummary<T> solve(const BoundaryProblem<T>& problem, const BoundaryProblem<d
   }
 
   out.unknowns = x;
+  std::vector<T> r;
   const bool ok = detail::try_residual(problem, x, r);
   finish_summary(out, ok, r, ok ? numerical_rank(problem, x) : -1, problem.num_unknowns(), options);
   out.seconds = seconds_since(t0);
