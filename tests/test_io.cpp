@@ -15,6 +15,7 @@
 
 #include "io/problem_io.hpp"
 #include "io/result_json.hpp"
+#include "io/solve_json.hpp"
 #include "kirchhoff/decimal.hpp"
 
 namespace kirchhoff {
@@ -38,6 +39,16 @@ const json kClosedForm = json::parse(R"({
   "integrals": { "F": 0.1047394998, "Mz": -0.2618487496, "M3": "-0.25833185360379495392210685859", "P": -0.374 },
   "initial": { "z0": 0.0, "alpha0": 0.0, "gamma0": 0.0 },
   "s": [0.0, 2.5, 5.0, 10.0]
+})");
+
+/// A half circle (L = pi, curvature 1 about e_y) whose right frame is off by 1e-13: d1 . d2 = -1e-13.
+const json kHalfCircleFrameOff1e13 = json::parse(R"({
+  "kind": "clamped-clamped",
+  "rod": { "length": 3.141592653589793, "twist_ratio": 0.8 },
+  "left":  { "position": [0, 0, 0], "d1": [1, 0, 0], "d2": [0, 1, 0] },
+  "right": { "position": [2, 0, 0], "d1": [-1, 0, 0], "d2": [1e-13, 1, 0] },
+  "start": { "force_x": 0.01, "force_y": 0, "force_z": 0.01, "moment_x": 0, "moment_y": 0.9, "moment_z": 0 },
+  "solver": { "stages": ["ceres", "polish"], "tolerance": 1e-12 }
 })");
 
 /// The document with the member at `pointer` replaced (or removed when `value` is discarded).
@@ -253,8 +264,8 @@ TEST(Decimal, NumbersPrintToRoundTrip) {
 
 /// A state with every number zero (Eigen leaves vectors uninitialized).
 RodState<double> zero_state() {
-  RodState<double> state{0, 0, 0, 0, 0, Vec3<double>::Zero(), Vec3<double>::Zero(), Vec3<double>::Zero(),
-                         Vec3<double>::Zero(), Vec3<double>::Zero(), Vec3<double>::Zero()};
+  RodState<double> state{};  // every scalar 0; Eigen leaves vectors uninitialised
+  for (Vec3<double>* v : {&state.kappa, &state.d1, &state.d2, &state.d3, &state.M, &state.R}) v->setZero();
   return state;
 }
 
@@ -290,6 +301,33 @@ TEST(ResultJson, DecimalPartAbove53Bits) {
   ASSERT_TRUE(at64.contains("decimal"));
   EXPECT_EQ(at64["decimal"]["points"][0]["s"], "2.5");
   EXPECT_EQ(at64["decimal"]["points"][0]["d1"][0], "1");
+}
+
+/// A frame within 1e-12 is accepted and replaced by the nearest rotation; the result reports by
+/// how much (5e-14 = half the 1e-13 non-orthogonality) and warns above 1e-15. One off by 1e-11
+/// is refused by the reader, naming the field.
+TEST(SolveJson, FrameOff1e13IsAdjustedAndReported) {
+  EXPECT_EQ(problem_field(kHalfCircleFrameOff1e13.dump()), "(no error)");
+  EXPECT_EQ(problem_field(with(kHalfCircleFrameOff1e13, "/right/d2", {1e-11, 1, 0}).dump()), "right.d2");
+  for (const json& document : {kHalfCircleFrameOff1e13, with(kHalfCircleFrameOff1e13, "/right/d2", {0, 1, 0})}) {
+    const ProblemSpec spec = io::parse_problem_text(document.dump());
+    const BoundaryProblem<double> problem(spec);
+    const SolveSummary<double> summary =
+        solve<double>(problem, problem, problem.start(), SolveOptions::from_spec(spec.solver));
+    const nlohmann::ordered_json result = io::solve_result_json(problem, summary, 53, 0);
+    EXPECT_EQ(result["status"], "converged");
+    ASSERT_TRUE(result["warnings"].is_array());
+    if (document == kHalfCircleFrameOff1e13) {
+      EXPECT_NEAR(result["frame_adjustment"].get<double>(), 5e-14, 1e-22);
+      ASSERT_EQ(result["warnings"].size(), 1u);
+      EXPECT_EQ(result["warnings"][0], "frames adjusted to the nearest rotation by 5e-14 (above 1e-15)");
+      // the right end reached is the adjusted frame: d1 tilted by -(-1e-13)/2 towards e_y
+      EXPECT_NEAR(result["ends"]["right"]["d1"][1].get<double>(), 5e-14, 1e-14);
+    } else {
+      EXPECT_EQ(result["frame_adjustment"].get<double>(), 0.0);
+      EXPECT_TRUE(result["warnings"].empty());
+    }
+  }
 }
 
 #ifdef KIRCHHOFF_PROGRAM
@@ -355,6 +393,18 @@ TEST_F(Program, BadInputExitsTwoWithOneLineNamingTheField) {
   expect_bad_input("eval", "FILE");
   expect_bad_input("", "subcommand");
   expect_bad_input("solve " + write("d1.json", with(kPaperProblem, "/left/d1", {0, 0, 2}).dump()), "left.d1");
+}
+
+TEST_F(Program, SolveReportsTheFrameAdjustmentAndRefusesAFrameOff1e11) {
+  const ProgramRun run_1e13 = run("solve " + write("frame13.json", kHalfCircleFrameOff1e13.dump()) + " --json");
+  EXPECT_EQ(run_1e13.status, 0);
+  const json document = json::parse(run_1e13.out);
+  EXPECT_NEAR(document["frame_adjustment"].get<double>(), 5e-14, 1e-22);
+  ASSERT_EQ(document["warnings"].size(), 1u);
+  EXPECT_NE(document["warnings"][0].get<std::string>().find("frames adjusted to the nearest rotation by 5e-14"),
+            std::string::npos);
+  expect_bad_input("solve " + write("frame11.json", with(kHalfCircleFrameOff1e13, "/right/d2", {1e-11, 1, 0}).dump()),
+                   "right.d2");
 }
 
 TEST_F(Program, EvalPrintsOneJsonDocument) {

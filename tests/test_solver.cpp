@@ -6,10 +6,13 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "kirchhoff/frame.hpp"
 #include "kirchhoff/paper_example.hpp"
 #include "kirchhoff/solver.hpp"
+#include "support/problems.hpp"
 
 namespace kirchhoff {
 namespace {
@@ -106,16 +109,7 @@ TEST(Pipeline, NoFalseSuccess) {
 
 // --- the well-posed extensions, on rods of known shape (scaled rod, b = 0.8) ---
 
-ProblemSpec scaled_problem(ProblemKind kind, double length) {
-  ProblemSpec spec;
-  spec.kind = kind;
-  spec.rod.length = length;
-  spec.rod.twist_ratio = Decimal(0.8);
-  spec.left_position = {0.0, 0.0, 0.0};
-  spec.left_d1 = {1.0, 0.0, 0.0};
-  spec.left_d2 = {0.0, 1.0, 0.0};  // d3 = e_z
-  return spec;
-}
+using test::scaled_problem;
 
 Decimal3 dec3(const Vec3<double>& v) { return {v[0], v[1], v[2]}; }
 
@@ -136,7 +130,7 @@ ForwardRod forward(const ProblemSpec& base, const std::vector<double>& x) {
   return {x, p.ends(x).second};
 }
 
-const char* const kForceMomentNames[] = {"force_x", "force_y", "force_z", "moment_x", "moment_y", "moment_z"};
+using test::kForceMomentNames;
 
 /// The clamped-clamped problem whose right end is that of the rod generated from `truth`.
 ProblemSpec clamped_clamped_problem(const ProblemSpec& base, const std::vector<double>& truth,
@@ -150,15 +144,22 @@ ProblemSpec clamped_clamped_problem(const ProblemSpec& base, const std::vector<d
   return spec;
 }
 
-TEST(ClampedClamped, RecoversTheLeftEndOfAGeneratedRod) {
-  const std::vector<double> truth{0.3, -0.2, 0.5, 0.4, 0.1, -0.3};
-  // start near the truth (the problem has other, distant solutions)
+/// Left-end force and moment of a generated rod of length 3.
+const std::vector<double> kGeneratedTruth{0.3, -0.2, 0.5, 0.4, 0.1, -0.3};
+
+/// The clamped-clamped problem of the rod generated from kGeneratedTruth on `base`, started near
+/// the truth (the problem has other, distant solutions).
+ProblemSpec generated_clamped_clamped(const ProblemSpec& base) {
   std::vector<double> start;
-  for (double t : truth) start.push_back(t * 1.2 + 0.01);
-  const ProblemSpec spec = clamped_clamped_problem(scaled_problem(ProblemKind::ClampedClamped, 3.0), truth, start);
+  for (double t : kGeneratedTruth) start.push_back(t * 1.2 + 0.01);
+  return clamped_clamped_problem(base, kGeneratedTruth, start);
+}
+
+TEST(ClampedClamped, RecoversTheLeftEndOfAGeneratedRod) {
+  const ProblemSpec spec = generated_clamped_clamped(scaled_problem(ProblemKind::ClampedClamped, 3.0));
   const SolveSummary<double> s = solve<double>(spec, options({"ceres", "polish"}, 1e-12));
   ASSERT_TRUE(s.IsSolutionUsable()) << s.BriefReport();
-  for (int i = 0; i < 6; ++i) EXPECT_NEAR(s.unknowns[i], truth[i], 1e-9) << kForceMomentNames[i];
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(s.unknowns[i], kGeneratedTruth[i], 1e-9) << kForceMomentNames[i];
   EXPECT_EQ(s.jacobian_rank, 6);
 }
 
@@ -259,13 +260,103 @@ TEST(Unreachable, EndFartherThanLength) {
   }
 }
 
+/// The field and message of the InvalidInput that `f` throws; {"(no error)", ""} when none.
+template <class F>
+std::pair<std::string, std::string> rejection(F&& f) {
+  try {
+    f();
+  } catch (const InvalidInput& e) {
+    return {e.field(), e.what()};
+  }
+  return {"(no error)", ""};
+}
+
 TEST(Unreachable, InconsistentFramesAreRejected) {
   ProblemSpec spec = scaled_problem(ProblemKind::ClampedClamped, 1.0);
   spec.right_position = Decimal3{0.0, 0.0, 1.0};
   spec.right_d1 = Decimal3{1.0, 0.0, 0.0};
   spec.right_d2 = Decimal3{1.0, 0.0, 0.0};  // not orthogonal: no rod end can match it
-  const SolveSummary<double> s = solve<double>(spec, options({"simplex", "ceres"}, 1e-10));
-  EXPECT_NE(s.status, SolveStatus::Converged);
+  EXPECT_EQ(rejection([&] { solve<double>(spec, options({"simplex", "ceres"}, 1e-10)); }).first, "right.d2");
+}
+
+// --- frames (frame.hpp): the 1e-12 check in the library, the nearest rotation at any precision ---
+
+/// The frame (1/3, 2/3, 2/3), (2/3, 1/3, -2/3) rounded to double: orthonormal only to ~1e-17.
+ProblemSpec rounded_left_frame(ProblemSpec spec) {
+  spec.left_d1 = {1.0 / 3, 2.0 / 3, 2.0 / 3};
+  spec.left_d2 = {2.0 / 3, 1.0 / 3, -2.0 / 3};
+  return spec;
+}
+
+/// Issue 13: a clamped-clamped problem whose frames come from a double computation (written as
+/// round-trip decimals, up to 17 digits) is solved to a residual near eps of the working
+/// precision, not stopped at ~1e-16 by frames that no rotation matches.
+TEST(Frames, FramesFromDoublesSolveToTheWorkingPrecision) {
+  const ProblemSpec spec =
+      generated_clamped_clamped(rounded_left_frame(scaled_problem(ProblemKind::ClampedClamped, 3.0)));
+  double adjustment_at_113 = 0;
+  for (int bits : {113, 256, 1024}) {
+    MpfrPrecisionGuard guard(bits);
+    // L eps^0.9: 1.5e-30, 3.3e-69, 7.5e-278 (reached: about 2 eps)
+    const double tolerance = 3 * to_double(Mpfr(pow(ScalarTraits<Mpfr>::epsilon(), Mpfr(0.9))));
+    const BoundaryProblem<Mpfr> problem(spec);
+    const BoundaryProblem<double> problem_double(spec);
+    // the frames move by about their double rounding (8.1e-17), below the 1e-15 of a warning, and
+    // by the same amount at every precision (the distance to the exact nearest rotation)
+    EXPECT_GT(problem.frame_adjustment(), 1e-17) << bits;
+    EXPECT_LT(problem.frame_adjustment(), 1e-15) << bits;
+    if (bits == 113) adjustment_at_113 = problem.frame_adjustment();
+    EXPECT_NEAR(problem.frame_adjustment(), adjustment_at_113, 1e-30) << bits;
+    const SolveSummary<Mpfr> s =
+        solve<Mpfr>(problem, problem_double, problem.start(), options({"ceres", "polish"}, tolerance));
+    EXPECT_EQ(s.status, SolveStatus::Converged) << bits << ": " << s.BriefReport();
+    EXPECT_LE(s.residual_norm, Mpfr(tolerance)) << bits << ": " << s.BriefReport();
+    for (int i = 0; i < 6; ++i)
+      EXPECT_NEAR(to_double(s.unknowns[i]), kGeneratedTruth[i], 1e-12) << kForceMomentNames[i];
+  }
+}
+
+/// Newton-Schulz gives the orthogonal polar factor Q of A = [d1 d2] at every precision:
+/// Q^T Q = I and Q^T A symmetric to a few eps, and a frame off by 1e-13 moves by 5e-14; at 24
+/// bits (eps 6e-8) that frame is orthonormal to eps and returned as is.
+TEST(Frames, NearestOrthonormalPairAtEveryPrecision) {
+  for (int bits : {24, 53, 113, 256, 4096, 100000}) {
+    MpfrPrecisionGuard guard(bits);
+    const Mpfr eps = ScalarTraits<Mpfr>::epsilon();
+    const Vec3<Mpfr> a1(Mpfr(-1), Mpfr(0), Mpfr(0)), a2(Mpfr("1e-13"), Mpfr(1), Mpfr("3e-14"));
+    const OrthonormalPair<Mpfr> q = nearest_orthonormal(a1, a2);
+    EXPECT_LE(abs(q.d1.squaredNorm() - 1), 4 * eps) << bits;
+    EXPECT_LE(abs(q.d2.squaredNorm() - 1), 4 * eps) << bits;
+    EXPECT_LE(abs(q.d1.dot(q.d2)), 4 * eps) << bits;
+    EXPECT_LE(abs(q.d1.dot(a2) - q.d2.dot(a1)), 4 * eps) << bits;  // Q^T A symmetric
+    if (bits == 24) {
+      EXPECT_EQ(q.adjustment, 0.0);
+      EXPECT_EQ(q.d2[0], a2[0]);
+    } else {
+      // first order: d1 gains e/2 towards e_y, d2 loses e/2 of its e_x part (e = 1e-13)
+      EXPECT_NEAR(q.adjustment, 5e-14, 1e-22) << bits;
+    }
+  }
+}
+
+/// The library refuses a frame off by 1e-11, naming the field, with the reader's message.
+TEST(Frames, TheLibraryRefusesAFrameOffBy1e11) {
+  ProblemSpec spec = scaled_problem(ProblemKind::ClampedClamped, 3.0);
+  spec.right_position = Decimal3{0.0, 0.0, 2.0};
+  spec.right_d1 = Decimal3{1.0, 0.0, 0.0};
+  spec.right_d2 = Decimal3{1e-11, 1.0, 0.0};
+  const auto field_and_message = [](const ProblemSpec& p) { return rejection([&] { BoundaryProblem<double>{p}; }); };
+  EXPECT_EQ(field_and_message(spec),
+            (std::pair<std::string, std::string>{"right.d2", "right.d2: not orthogonal to right.d1 to within 1e-12 "
+                                                             "(dot product 1e-11)"}));
+  spec.right_d2 = Decimal3{1e-13, 1.0, 0.0};  // within 1e-12: accepted, adjusted by 5e-14
+  EXPECT_EQ(field_and_message(spec).first, "(no error)");
+  EXPECT_NEAR(BoundaryProblem<long double>(spec).frame_adjustment(), 5e-14, 1e-22);
+  ProblemSpec left = spec;
+  left.left_d1 = {1.0 + 1e-11, 0.0, 0.0};
+  EXPECT_EQ(field_and_message(left).first, "left.d1");
+  MpfrPrecisionGuard guard(256);
+  EXPECT_EQ(rejection([&] { BoundaryProblem<Mpfr>{left}; }).first, "left.d1");
 }
 
 TEST(BadInput, UnknownStartNameAndStageAreNamed) {

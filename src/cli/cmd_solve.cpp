@@ -39,6 +39,7 @@ int run_solve(const SolveCommandOptions& options) {
       for (const StageSummary& s : summary.stages)
         std::cout << "  stage " << s.name << ": " << s.evaluations << " evaluations, cost " << s.initial_cost
                   << " -> " << s.final_cost << ", " << s.seconds << " s (" << s.message << ")\n";
+      for (const auto& warning : result["warnings"]) std::cout << "  warning: " << warning.get<std::string>() << '\n';
     }
     std::cerr << summary.BriefReport() << '\n';
     return summary.status == SolveStatus::Converged ? int{kExitSuccess} : int{kExitNotConverged};

@@ -11,6 +11,8 @@
 #include <sstream>
 #include <vector>
 
+#include "kirchhoff/frame.hpp"
+
 namespace kirchhoff::io {
 
 using nlohmann::json;
@@ -263,27 +265,9 @@ RodSpec read_rod(const json& node, const std::string& path) {
   return rod;
 }
 
-/// Unit d1, d2 with d1 . d2 = 0, each to within 1e-12.
-void check_frame(const Decimal3& d1, const Decimal3& d2, const std::string& d1_path,
-                 const std::string& d2_path) {
-  constexpr long double kTolerance = 1e-12L;
-  const auto dot = [](const Decimal3& a, const Decimal3& b) {
-    long double sum = 0;
-    for (std::size_t i = 0; i < 3; ++i)
-      sum += static_cast<long double>(a[i].value) * static_cast<long double>(b[i].value);
-    return sum;
-  };
-  const auto check_unit = [&](const Decimal3& d, const std::string& path) {
-    const long double norm = std::sqrt(dot(d, d));
-    if (!(std::abs(norm - 1) <= kTolerance))
-      throw InvalidInput(path, "not a unit vector to within 1e-12 (norm " +
-                                   Decimal(static_cast<double>(norm)).text + ")");
-  };
-  check_unit(d1, d1_path);
-  check_unit(d2, d2_path);
-  if (!(std::abs(dot(d1, d2)) <= kTolerance))
-    throw InvalidInput(d2_path, "not orthogonal to " + d1_path + " to within 1e-12 (dot product " +
-                                    Decimal(static_cast<double>(dot(d1, d2))).text + ")");
+/// The double values of a vector, for the library's frame check (kirchhoff/frame.hpp).
+Vec3<long double> long_double_values(const Decimal3& d) {
+  return Vec3<long double>(d[0].value, d[1].value, d[2].value);
 }
 
 const std::vector<std::string>& known_stages() {
@@ -423,7 +407,7 @@ ProblemSpec parse_problem(const json& document) {
   problem.left_d1 = left.decimal3("d1");
   problem.left_d2 = left.decimal3("d2");
   left.finish();
-  check_frame(problem.left_d1, problem.left_d2, "left.d1", "left.d2");
+  check_frame(long_double_values(problem.left_d1), long_double_values(problem.left_d2), "left.d1", "left.d2");
 
   ObjectReader right(top.member("right"), "right");
   switch (problem.kind) {
@@ -439,7 +423,8 @@ ProblemSpec parse_problem(const json& document) {
       problem.right_position = right.decimal3("position");
       problem.right_d1 = right.decimal3("d1");
       problem.right_d2 = right.decimal3("d2");
-      check_frame(*problem.right_d1, *problem.right_d2, "right.d1", "right.d2");
+      check_frame(long_double_values(*problem.right_d1), long_double_values(*problem.right_d2), "right.d1",
+                  "right.d2");
       break;
   }
   right.finish();

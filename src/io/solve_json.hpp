@@ -2,7 +2,8 @@
 /// The result of `kirchhoff solve` (PROBLEM_FORMAT.md, "Results"): status, kind, precision,
 /// unknowns, integrals (F, Mz, M3, H, scaled), residual norm and cost, the stages, both ends
 /// in the global frame and the units of the file, optional centreline samples, and the rank of
-/// the Jacobian with the dimension of the solution family; "decimal" above 53 bits.
+/// the Jacobian with the dimension of the solution family, the frame adjustment (frame.hpp) and the
+/// warnings; "decimal" above 53 bits.
 
 #include <string>
 #include <vector>
@@ -14,6 +15,9 @@
 #include "kirchhoff/solver.hpp"
 
 namespace kirchhoff::io {
+
+/// A frame adjustment above this is more than a double input's rounding: a warning.
+inline constexpr double kFrameAdjustmentWarning = 1e-15;
 
 template <class T>
 nlohmann::ordered_json end_json(const EndState<T>& end, NumberForm form, const std::string& where) {
@@ -62,6 +66,14 @@ nlohmann::ordered_json solve_result_json(const BoundaryProblem<T>& problem, cons
   result["jacobian_rank"] = summary.jacobian_rank;
   result["family_dimension"] = summary.family_dimension;
   result["message"] = summary.message;
+  // Frames made orthonormal at the working precision (BoundaryProblem); reported when more than
+  // the rounding of a double input moved.
+  result["frame_adjustment"] = problem.frame_adjustment();
+  nlohmann::ordered_json warnings = nlohmann::ordered_json::array();
+  if (problem.frame_adjustment() > kFrameAdjustmentWarning)
+    warnings.push_back("frames adjusted to the nearest rotation by " + Decimal(problem.frame_adjustment()).text +
+                       " (above 1e-15)");
+  result["warnings"] = warnings;
   if (usable_point) {
     const auto [left, right] = problem.ends(summary.unknowns);
     result["ends"] = {{"left", end_json(left, NumberForm::Json, "ends.left")},

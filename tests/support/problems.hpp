@@ -1,0 +1,24 @@
+#pragma once
+// Problems shared by the solver suites.
+
+#include "kirchhoff/problem.hpp"
+
+namespace kirchhoff::test {
+
+/// The names of the unknowns of clamped-pinned and clamped-clamped problems, in order.
+inline const char* const kForceMomentNames[] = {"force_x", "force_y", "force_z", "moment_x", "moment_y", "moment_z"};
+
+/// A scaled rod (b = 0.8) of the given kind and length clamped at the origin with d3 = e_z;
+/// the right end is for the caller to fill in.
+inline ProblemSpec scaled_problem(ProblemKind kind, double length) {
+  ProblemSpec spec;
+  spec.kind = kind;
+  spec.rod.length = length;
+  spec.rod.twist_ratio = Decimal(0.8);
+  spec.left_position = {0.0, 0.0, 0.0};
+  spec.left_d1 = {1.0, 0.0, 0.0};
+  spec.left_d2 = {0.0, 1.0, 0.0};  // d3 = e_z
+  return spec;
+}
+
+}  // namespace kirchhoff::test
