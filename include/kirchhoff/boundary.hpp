@@ -18,7 +18,10 @@
 ///    moment vanishes at the pin): six equations in six unknowns.
 ///  clamped-clamped: the same unknowns; residual R(L) - R_R, d1(L) - d1_R, d2(L) - d2_R (nine
 ///    consistent equations, rank six).
+/// The frames (left, and right for clamped-clamped) are checked (1e-12) and replaced by the
+/// nearest orthonormal pairs at the precision of D (frame.hpp), so that a rotation can match them.
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -26,6 +29,7 @@
 #include "kirchhoff/closed_form.hpp"
 #include "kirchhoff/decimal.hpp"
 #include "kirchhoff/errors.hpp"
+#include "kirchhoff/frame.hpp"
 #include "kirchhoff/ivp.hpp"
 #include "kirchhoff/problem.hpp"
 #include "kirchhoff/scalar.hpp"
@@ -50,7 +54,8 @@ template <class D>
 class BoundaryProblem {
  public:
   /// From a problem file: converts every number to D and scales forces and moments by 1/EI.
-  /// Throws InvalidInput naming the field for missing or inconsistent data.
+  /// Throws InvalidInput naming the field for missing or inconsistent data (frames: check_frame).
+  /// The frames are replaced by the nearest orthonormal pairs at the precision of D.
   explicit BoundaryProblem(const ProblemSpec& spec);
 
   ProblemKind kind() const { return kind_; }
@@ -64,6 +69,8 @@ class BoundaryProblem {
   const D& twist_ratio() const { return twist_ratio_; }
   /// EI in the units of the file (1 for a scaled rod).
   const D& bending_stiffness() const { return bending_stiffness_; }
+  /// Largest component change made to make the given frames orthonormal (nearest_orthonormal).
+  double frame_adjustment() const { return frame_adjustment_; }
 
   /// The closed-form rod for the unknowns x.
   template <class S>
@@ -71,6 +78,13 @@ class BoundaryProblem {
   /// The residual vector (num_residuals() entries) for the unknowns x.
   template <class S>
   void residual(const S* x, S* r) const;
+  /// The state at s = L in the global frame (what residual() and ends() use): by the closed form;
+  /// for the kinds whose unknowns are the left-end force and moment, in the weak-force regime
+  /// (weak_force_regime: |moment| > 10^3 |force| max(1, L), or force = 0) or with the force within
+  /// 1e-3 rad of d3L, by the Taylor integration from the left end instead, which is
+  /// differentiable through force = 0 and force || d3L, where the closed form's axes are not.
+  template <class S>
+  RodIvpState<S> end_state(const S* x) const;
   /// The residual from the state at s = L in the global frame (shared by the closed form and the
   /// shooting baseline, so that both solve exactly the same equations).
   template <class S>
@@ -87,6 +101,10 @@ class BoundaryProblem {
   std::pair<EndState<D>, EndState<D>> ends(const std::vector<D>& x) const;
 
  private:
+  /// True for the kinds whose unknowns are the internal force and moment at the left end.
+  bool unknowns_are_left_loads() const {
+    return kind_ == ProblemKind::ClampedPinned || kind_ == ProblemKind::ClampedClamped;
+  }
   template <class S>
   static S cast(const D& d) {
     return S(d);
@@ -104,6 +122,7 @@ class BoundaryProblem {
   Vec3<D> left_position_, left_d1_, left_d2_, left_d3_;
   Vec3<D> right_force_, right_moment_;  // clamped-loaded, scaled
   Vec3<D> right_position_, right_d1_, right_d2_;
+  double frame_adjustment_ = 0;
   D tension_{0};
   // clamped-loaded: the fixed frame; clamped-position: the fixed Y.
   Mat3<D> loaded_axes_;
@@ -137,6 +156,19 @@ T twist_ratio(const RodSpec& rod) {
   return 1 / (1 + to_scalar<T>(*rod.poisson_ratio));
 }
 
+/// The frame of end `where` ("left", "right"): checked, then made orthonormal at the precision of
+/// T; `adjustment` becomes the larger of itself and this frame's adjustment.
+template <class T>
+void set_frame(const Decimal3& d1, const Decimal3& d2, const std::string& where, Vec3<T>& out_d1,
+               Vec3<T>& out_d2, double& adjustment) {
+  const Vec3<T> v1 = to_vec3<T>(d1), v2 = to_vec3<T>(d2);
+  check_frame(v1, v2, where + ".d1", where + ".d2");
+  const OrthonormalPair<T> pair = nearest_orthonormal(v1, v2);
+  out_d1 = pair.d1;
+  out_d2 = pair.d2;
+  adjustment = std::max(adjustment, pair.adjustment);
+}
+
 }  // namespace detail
 
 template <class D>
@@ -152,8 +184,7 @@ BoundaryProblem<D>::BoundaryProblem(const ProblemSpec& spec) : kind_(spec.kind) 
   if (!(twist_ratio_ > 0)) throw InvalidInput("rod", "twist ratio b must be > 0");
   if (!(bending_stiffness_ > 0)) throw InvalidInput("rod", "bending stiffness EI must be > 0");
   left_position_ = detail::to_vec3<D>(spec.left_position);
-  left_d1_ = detail::to_vec3<D>(spec.left_d1);
-  left_d2_ = detail::to_vec3<D>(spec.left_d2);
+  detail::set_frame(spec.left_d1, spec.left_d2, "left", left_d1_, left_d2_, frame_adjustment_);
   left_d3_ = left_d1_.cross(left_d2_);
   const D& EI = bending_stiffness_;
   const auto need = [](bool ok, const char* field) {
@@ -214,8 +245,7 @@ BoundaryProblem<D>::BoundaryProblem(const ProblemSpec& spec) : kind_(spec.kind) 
       if (kind_ == ProblemKind::ClampedClamped) {
         need(spec.right_d1.has_value(), "right.d1");
         need(spec.right_d2.has_value(), "right.d2");
-        right_d1_ = detail::to_vec3<D>(*spec.right_d1);
-        right_d2_ = detail::to_vec3<D>(*spec.right_d2);
+        detail::set_frame(*spec.right_d1, *spec.right_d2, "right", right_d1_, right_d2_, frame_adjustment_);
       }
       names_ = {"force_x", "force_y", "force_z", "moment_x", "moment_y", "moment_z"};
       // A tension of the order of the bending scale 1/L^2 along the chord, no moment.
@@ -354,14 +384,33 @@ PlacedRod<S> BoundaryProblem<D>::place(const S* x) const {
 
 template <class D>
 template <class S>
-void BoundaryProblem<D>::residual(const S* x, S* r) const {
+RodIvpState<S> BoundaryProblem<D>::end_state(const S* x) const {
+  using std::sqrt;
+  if (unknowns_are_left_loads()) {
+    const Vec3<S> force(x[0], x[1], x[2]), moment(x[3], x[4], x[5]);
+    // Integrated in the weak-force regime, and where the force lies within 1e-3 rad of d3L: there
+    // the closed form's axis Y = Z x d3L / |Z x d3L| (place_with_axis) would lose 3 digits, and
+    // along d3L (the straight rod under axial load) it is undefined. The norms only decide the
+    // regime (their derivatives at 0 are not used).
+    const S F = sqrt(force.squaredNorm()), across = sqrt(force.cross(cast<S>(left_d3_)).squaredNorm());
+    if (weak_force_regime(F, S(sqrt(moment.squaredNorm())), cast<S>(length_)) || across * 1000 <= F) {
+      const RodIvpState<S> left{cast<S>(left_position_), cast<S>(left_d1_), cast<S>(left_d2_), cast<S>(left_d3_),
+                                moment};
+      TaylorIvp<S> ivp(force, cast<S>(twist_ratio_));
+      return ivp.integrate(left, {cast<S>(length_)})[0];
+    }
+  }
   const PlacedRod<S> placed = place<S>(x);
   const ClosedFormRod<S> rod(placed.parameters);
   const RodState<S> end = rod.state(cast<S>(length_));
   const Mat3<S>& axes = placed.axes;
-  end_residual<S>(RodIvpState<S>{placed.origin + axes * end.R, axes * end.d1, axes * end.d2, axes * end.d3,
-                                 axes * end.M},
-                  r);
+  return RodIvpState<S>{placed.origin + axes * end.R, axes * end.d1, axes * end.d2, axes * end.d3, axes * end.M};
+}
+
+template <class D>
+template <class S>
+void BoundaryProblem<D>::residual(const S* x, S* r) const {
+  end_residual<S>(end_state<S>(x), r);
 }
 
 template <class D>
@@ -401,6 +450,11 @@ RodIvpState<D> BoundaryProblem<D>::initial_state(const std::vector<D>& x) const 
   using std::cos;
   using std::sin;
   using std::sqrt;
+  RodIvpState<D> y{left_position_, left_d1_, left_d2_, left_d3_, Vec3<D>::Zero()};
+  if (unknowns_are_left_loads()) {
+    y.M = Vec3<D>(x[3], x[4], x[5]);  // the unknowns are M(0) itself
+    return y;
+  }
   // kappa(0) from eqn 2 at s = 0: alpha'(0) sin(beta0) = (Mz - M3 z0)/sin(beta0), beta'(0) = P,
   // in the frame (alpha0, beta0, gamma0); no elliptic function is involved.
   const PlacedRod<D> placed = place<D>(x.data());
@@ -409,17 +463,13 @@ RodIvpState<D> BoundaryProblem<D>::initial_state(const std::vector<D>& x) const 
   const D alpha_sinb = sb > 0 ? D((p.Mz - p.M3 * p.z0) / sb) : D(0);
   const D cg = cos(p.gamma0), sg = sin(p.gamma0);
   const D k1 = -alpha_sinb * cg + p.P * sg, k2 = alpha_sinb * sg + p.P * cg;
-  RodIvpState<D> y;
-  y.R = left_position_;
-  y.d1 = left_d1_;
-  y.d2 = left_d2_;
-  y.d3 = left_d3_;
   y.M = k1 * left_d1_ + k2 * left_d2_ + p.M3 * left_d3_;
   return y;
 }
 
 template <class D>
 Vec3<D> BoundaryProblem<D>::force(const std::vector<D>& x) const {
+  if (unknowns_are_left_loads()) return Vec3<D>(x[0], x[1], x[2]);
   const PlacedRod<D> placed = place<D>(x.data());
   return placed.axes.col(2) * placed.parameters.F;
 }
@@ -435,16 +485,11 @@ D BoundaryProblem<D>::cost(const std::vector<D>& x) const {
 
 template <class D>
 std::pair<EndState<D>, EndState<D>> BoundaryProblem<D>::ends(const std::vector<D>& x) const {
-  const PlacedRod<D> placed = place<D>(x.data());
-  const ClosedFormRod<D> rod(placed.parameters);
-  const Mat3<D>& axes = placed.axes;
-  const Vec3<D> force = axes.col(2) * placed.parameters.F * bending_stiffness_;
-  const auto end_at = [&](const D& s) {
-    const RodState<D> st = rod.state(s);
-    return EndState<D>{placed.origin + axes * st.R, axes * st.d1, axes * st.d2, force,
-                       axes * st.M * bending_stiffness_};
+  const Vec3<D> force = this->force(x) * bending_stiffness_;
+  const auto in_file_units = [&](const RodIvpState<D>& y) {
+    return EndState<D>{y.R, y.d1, y.d2, force, y.M * bending_stiffness_};
   };
-  return {end_at(D(0)), end_at(length_)};
+  return {in_file_units(initial_state(x)), in_file_units(end_state<D>(x.data()))};
 }
 
 }  // namespace kirchhoff

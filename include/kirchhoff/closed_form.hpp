@@ -17,6 +17,7 @@
 #include "kirchhoff/detail/quadrature.hpp"
 #include "kirchhoff/elliptic.hpp"
 #include "kirchhoff/errors.hpp"
+#include "kirchhoff/ivp.hpp"
 #include "kirchhoff/scalar.hpp"
 
 namespace kirchhoff {
@@ -38,6 +39,9 @@ struct RodParameters {
 template <class T>
 struct RodState {
   T s, z, alpha, beta, gamma;
+  /// 1 - z and 1 + z, each to a few ulps relative (sums of non-negative root differences, never
+  /// 1 -+ z by subtraction): what sets the shape where z is near +-1 (the separatrix, z -> 1).
+  T one_minus_z, one_plus_z;
   Vec3<T> kappa;       ///< body components (kappa1, kappa2, kappa3) of eqn 2
   Vec3<T> d1, d2, d3;  ///< the frame
   Vec3<T> M;           ///< internal moment, M = kappa1 d1 + kappa2 d2 + b kappa3 d3
@@ -106,11 +110,8 @@ class ClosedFormRod {
   RodState<T> angles_and_frame(const T& s, const Phase& ph) const;
   /// The same when z stays at z0 (stationary_): uniform rates.
   RodState<T> stationary_frame(const T& s) const;
-  /// True when R across Z from (M(0) - M(s))/F would lose more than 6 digits (then d3 is
-  /// integrated; its cost grows like s |M|, so the switch is not made earlier).
-  bool weak_force(const T& s) const;
-  template <class Integrand>
-  T fixed_quadrature(const Integrand& f, const T& s) const;
+  /// R(s) by the Taylor integration of the whole state from s = 0 (the weak-force regime).
+  Vec3<T> position_by_integration(const T& s) const;
   RodState<T> frame_state(const T& s, const T& alpha, const Height& h, const T& gamma,
                           const JacobiValues<T>& j) const;
   T alpha_rate(const Height& h) const;
@@ -131,23 +132,37 @@ class ClosedFormRod {
   T pi2_c1_{0}, pi2_c2_{1}, pi2_c3_{0}, sqrt_nu_N_{0};  ///< its coefficients
   T cpl_pix1_, cpl_pi2_;     ///< complete RJ(0, m1, 1, 1 - n1)/3 and complete Pi(n2)
   Phase phase0_;             ///< phase at u0
-  Vec3<T> M0_, d30_;         ///< M(0) and d3(0) in XYZ (the position formulas use them)
+  Vec3<T> M0_, d10_, d20_, d30_;  ///< M(0) and the frame at s = 0 in XYZ (for the position)
   EllipticModulus<T> modulus_;
 };
 
+/// The weak-force regime at arc length s: R across Z from (M(0) - M(s))/F would lose more than 3
+/// digits (|M(0)| > 10^3 F max(1, |s|)), or F = 0. There the position is integrated (TaylorIvp), and
+/// boundary problems whose unknowns are the force vector integrate the whole state, which is
+/// differentiable through force = 0 where Z = force / |force| is not.
+template <class T>
+bool weak_force_regime(const T& F, const T& moment_norm, const T& s) {
+  using std::abs;
+  return F == 0 || F * std::max<T>(T(1), T(abs(s))) * 1000 < moment_norm;
+}
+
 namespace detail {
 
-/// The root of Q(w) = ((c3 w + c2) w + c1) w + c0 in [lo, hi] where Q changes sign, by Newton's
-/// method from w = 0 safeguarded by bisection; one last Newton step carries Jet derivatives.
+/// The root of Q(w) = ((c3 w + c2) w + c1) w + c0 in [lo, hi] where Q changes sign (rising:
+/// Q(lo) <= 0 <= Q(hi), else the reverse, known from the analysis and not from rounded values), by
+/// Newton's method from w = 0 safeguarded by bisection; one last Newton step (kept when it is a
+/// refinement, not a jump) carries Jet derivatives.
 template <class T>
-T bracketed_cubic_root(const std::array<T, 4>& c, T lo, T hi) {
+T bracketed_cubic_root(const std::array<T, 4>& c, T lo, T hi, bool rising) {
   using std::abs;
+  using std::sqrt;
   const auto q = [&](const T& w) { return ((c[3] * w + c[2]) * w + c[1]) * w + c[0]; };
   const auto dq = [&](const T& w) { return (3 * c[3] * w + 2 * c[2]) * w + c[1]; };
   const T eps = ScalarTraits<T>::epsilon();
-  const bool rising = q(lo) <= 0;  // Q(lo) <= 0 <= Q(hi), or the reverse
   T w(0);
-  for (int it = 0; it < 400; ++it) {
+  // Bisection alone gains a bit per pass: the cap scales with the precision.
+  const int max_iterations = 64 + 2 * ScalarTraits<T>::bits();
+  for (int it = 0; it < max_iterations; ++it) {
     const T f = q(w);
     if (f == 0) return w;
     if ((f < 0) == rising) lo = w; else hi = w;
@@ -158,9 +173,43 @@ T bracketed_cubic_root(const std::array<T, 4>& c, T lo, T hi) {
     w = next;
     if (step <= 2 * eps * abs(w) || hi - lo <= 2 * eps * (abs(lo) + abs(hi))) break;
   }
+  // The last step refines by rounding errors only; at a (near-)double root dq ~ 0 and it could
+  // jump by O(1), out of the root's neighbourhood: kept when below sqrt(eps) (1 + |w|).
   const T d = dq(w);
-  if (d != 0) w -= q(w) / d;
+  if (d != 0) {
+    const T step = q(w) / d;
+    if (abs(step) <= sqrt(eps) * (1 + abs(w))) w -= step;
+  }
   return w;
+}
+
+/// 1 - z2 and F (z3 - 1) near the separatrix, from Q about z = 1:
+///   Q(1 - t) = -a^2 + g1 t + g2 t^2 - 2F t^3,  a = Mz - M3,  g1 = 4 F (h - 1) - 2 a M3,
+/// whose roots are t = 1 - z1 (given, simple), x = 1 - z2 >= 0 and -y = 1 - z3 <= 0. Vieta:
+///   x y = a^2 / (2 F t1),   x - y = (a^2 / t1 - g1) / (2 F t1),
+/// every input formed without cancellation (a and F (h - 1) are differences of the inputs, the
+/// only place where the problem itself cancels). F y is kept, not y (F > 0 is required).
+template <class T>
+struct TopPair {
+  T one_minus_z2, F_z3_minus_one;  ///< x >= 0, F y >= 0
+};
+
+template <class T>
+TopPair<T> separatrix_pair(const T& F, const T& a, const T& F_h_minus_one, const T& M3, const T& t1) {
+  using std::sqrt;
+  const T F_xy = a * a / (2 * t1);                                  // F x y
+  const T F_diff = (a * a / t1 - 4 * F_h_minus_one + 2 * a * M3) / (2 * t1);  // F (x - y)
+  const T root = sqrt(F_diff * F_diff + 4 * F * F_xy);             // F (x + y)
+  TopPair<T> out;
+  if (F_diff >= 0) {  // x >= y: x from the sum, y from the product
+    const T F_x = (F_diff + root) / 2;
+    out.one_minus_z2 = F_x / F;
+    out.F_z3_minus_one = (F_x > 0) ? T(F * F_xy / F_x) : T(0);
+  } else {
+    out.F_z3_minus_one = (root - F_diff) / 2;
+    out.one_minus_z2 = F_xy / out.F_z3_minus_one;
+  }
+  return out;
 }
 
 }  // namespace detail
@@ -170,6 +219,8 @@ ClosedFormRod<T>::ClosedFormRod(const RodParameters<T>& parameters)
     : p_(parameters), modulus_(T(0), T(1)) {
   using std::abs;
   using std::sqrt;
+  for (T* x : {&p_.twist_ratio, &p_.F, &p_.Mz, &p_.M3, &p_.P, &p_.z0, &p_.alpha0, &p_.gamma0})
+    *x = at_working_precision(*x);
   const auto require = [](bool ok, const char* field, const char* what) {
     if (!ok) throw InvalidInput(field, what);
   };
@@ -222,8 +273,10 @@ ClosedFormRod<T>::ClosedFormRod(const RodParameters<T>& parameters)
   // The root next to z0 first (bracketed, Q(-1 - z0) = -4B^2 <= 0, Q(1 - z0) = -4A^2 <= 0),
   // then the deflated quadratic 2F w^2 + e1 w + e0 by the cancellation-free formula.
   const bool near_is_lower = c[1] > 0;
-  const T w_near = near_is_lower ? detail::bracketed_cubic_root<T>(c, -one_plus_z0, T(0))
-                                 : detail::bracketed_cubic_root<T>(c, T(0), one_minus_z0);
+  // The direction of the sign change is known exactly; from the rounded Q at a bracket end it
+  // is not (a root at z = -1 with B = 0, as on every clamped-pinned solution, has Q(lo) = +-eps).
+  const T w_near = near_is_lower ? detail::bracketed_cubic_root<T>(c, -one_plus_z0, T(0), true)
+                                 : detail::bracketed_cubic_root<T>(c, T(0), one_minus_z0, false);
   const T e1 = c[2] + c[3] * w_near, e0 = c[1] + e1 * w_near;
   T disc = e1 * e1 - 4 * c[3] * e0;
   if (disc < 0) disc = T(0);
@@ -274,6 +327,33 @@ ClosedFormRod<T>::ClosedFormRod(const RodParameters<T>& parameters)
       r.one_minus_z2 = direct_top > 0 ? direct_top : T(0);
       r.F_z3_minus_one = direct_top > 0 ? T(product / direct_top) : direct_F_z3;
     }
+  }
+  // Near the separatrix (z2, z3 -> 1, m1 -> 0) the pair is a near-double root of Q, which the
+  // expansion about z0 rounds by eps |Q| ~ eps |M|^2 at z = 1, where Q(1) = -(Mz - M3)^2: 1 - z2
+  // and z3 - 1 would move by eps |M| / |Mz - M3|. Q about z = 1 (separatrix_pair) keeps them to
+  // the conditioning of the inputs. Used for m1 = (x + y)/(t1 + y) < 1/32 (x = 1 - z2, y = z3 - 1,
+  // t1 = 1 - z1): 4000 random rods, double against 256 bits, gain a factor 6 (geometric mean)
+  // below m1 = 0.03 and only a factor 2 with one rod in six worse at 0.03 < m1 < 0.125, where the
+  // pair is no near-double root and the terms of x - y, of order |M|^2 / t1, cancel as much.
+  if (F > 0 && 32 * (F * r.one_minus_z2 + r.F_z3_minus_one) < F * r.one_minus_z1 + r.F_z3_minus_one) {
+    const detail::TopPair<T> top =
+        detail::separatrix_pair<T>(F, T(Mz - M3), T(E0 - F * one_minus_z0), M3, r.one_minus_z1);
+    // z2 - z0 from the expansion about z0 where z0 is nearer to z2 than 1 is (P -> 0 there).
+    if (near_is_lower || w2 >= top.one_minus_z2) {
+      const bool above_z0 = top.one_minus_z2 <= one_minus_z0;  // z2 >= z0, to rounding
+      r.one_minus_z2 = above_z0 ? top.one_minus_z2 : one_minus_z0;
+      r.F_z3_minus_one = top.F_z3_minus_one;
+      w2 = above_z0 ? T(one_minus_z0 - top.one_minus_z2) : T(0);
+    } else {
+      r.one_minus_z2 = one_minus_z0 - w2;
+      r.F_z3_minus_one = 2 * A_ * A_ / (r.one_minus_z1 * r.one_minus_z2);
+    }
+    r.z2 = z0 + w2;
+    r.z2_minus_z1 = w2 - w1;
+    r.one_plus_z2 = one_plus_z0 + w2;
+    r.F_z3_minus_z2 = F * r.one_minus_z2 + r.F_z3_minus_one;
+    r.F_z3_minus_z1 = F * r.one_minus_z1 + r.F_z3_minus_one;
+    r.F_z3_plus_one = 2 * F + r.F_z3_minus_one;
   }
   // 1 + z1 from (1 + z1)(1 + z2) F (z3 + 1) = 2 B^2 when the direct difference cancels.
   {
@@ -344,6 +424,8 @@ ClosedFormRod<T>::ClosedFormRod(const RodParameters<T>& parameters)
   const RodState<T> s0 = stationary_ ? stationary_frame(T(0))
                                      : frame_state(T(0), p_.alpha0, height(phase0_.at_u), p_.gamma0, phase0_.at_u);
   M0_ = s0.M;
+  d10_ = s0.d1;
+  d20_ = s0.d2;
   d30_ = s0.d3;
 }
 
@@ -425,6 +507,8 @@ RodState<T> ClosedFormRod<T>::frame_state(const T& s, const T& alpha, const Heig
   RodState<T> st;
   st.s = s;
   st.z = h.z;
+  st.one_minus_z = h.sqrt_one_minus_z * h.sqrt_one_minus_z;
+  st.one_plus_z = h.sqrt_one_plus_z * h.sqrt_one_plus_z;
   st.alpha = alpha;
   st.gamma = gamma;
   const T sb = h.sqrt_one_minus_z * h.sqrt_one_plus_z, cb = h.z;
@@ -454,32 +538,14 @@ RodState<T> ClosedFormRod<T>::frame_state(const T& s, const T& alpha, const Heig
 }
 
 template <class T>
-bool ClosedFormRod<T>::weak_force(const T& s) const {
-  using std::abs;
-  using std::sqrt;
-  const T reach = std::max<T>(T(1), abs(s));
-  return p_.F * reach * 1e6 < sqrt(M0_.squaredNorm());
-}
-
-template <class T>
-template <class Integrand>
-T ClosedFormRod<T>::fixed_quadrature(const Integrand& f, const T& s) const {
-  using std::abs;
-  using std::ceil;
-  static thread_local std::unique_ptr<detail::GaussLegendre<T>> rule;
-  static thread_local int rule_bits = 0;
-  if (!rule || rule_bits != ScalarTraits<T>::bits()) {
-    rule = std::make_unique<detail::GaussLegendre<T>>(24);
-    rule_bits = ScalarTraits<T>::bits();
-  }
-  // 24 nodes per piece of at most one radian of turning: error far below eps for these integrands.
-  const double rate = to_double(T(sqrt(M0_.squaredNorm()) + lambda_ + 1));
-  const long pieces = std::max(1L, static_cast<long>(std::ceil(to_double(abs(s)) * rate)));
-  T sum(0);
-  for (long i = 0; i < pieces; ++i)
-    sum += rule->apply(f, s * T(static_cast<double>(i)) / T(static_cast<double>(pieces)),
-                       s * T(static_cast<double>(i + 1)) / T(static_cast<double>(pieces))).first;
-  return sum;
+Vec3<T> ClosedFormRod<T>::position_by_integration(const T& s) const {
+  // For s < 0 the rod run backwards: sigma = -s, d1, -d2, -d3, -M and the force -F satisfy the
+  // same equations (kappa changes sign with the direction of travel).
+  const bool backwards = s < 0;
+  const T sign = backwards ? T(-1) : T(1);
+  const RodIvpState<T> start{Vec3<T>::Zero(), d10_, sign * d20_, sign * d30_, sign * M0_};
+  TaylorIvp<T> ivp(Vec3<T>(T(0), T(0), sign * p_.F), p_.twist_ratio);
+  return ivp.integrate(start, {backwards ? T(-s) : s})[0].R;
 }
 
 template <class T>
@@ -499,11 +565,12 @@ RodState<T> ClosedFormRod<T>::angles_and_frame(const T& s, const Phase& ph) cons
 }
 
 template <class T>
-RodState<T> ClosedFormRod<T>::state(const T& s) const {
+RodState<T> ClosedFormRod<T>::state(const T& s_in) const {
   using std::cos;
   using std::sin;
   using std::sqrt;
-  if (!is_finite(s)) throw InvalidInput("s", "must be finite");
+  if (!is_finite(s_in)) throw InvalidInput("s", "must be finite");
+  const T s = at_working_precision(s_in);
   const CubicRoots<T>& r = roots_;
   if (straight()) {
     const Height h{p_.z0, sqrt(r.one_minus_z1), sqrt(r.one_plus_z1)};
@@ -522,16 +589,12 @@ RodState<T> ClosedFormRod<T>::state(const T& s) const {
     st = angles_and_frame(s, ph);
     RZ = r.z1 * s + r.z2_minus_z1 * (ph.D - phase0_.D) / lambda_;
   }
-  if (p_.F > 0 && !weak_force(s)) {
+  if (p_.F > 0 && !weak_force_regime(p_.F, T(sqrt(M0_.squaredNorm())), s)) {
     st.R = Vec3<T>((st.M[1] - M0_[1]) / p_.F, (M0_[0] - st.M[0]) / p_.F, RZ);
   } else if (p_.F > 0) {
-    // Weak force: (M(0) - M(s))/F would lose log10(|M|/(F s)) digits; integrate d3 across Z
-    // with a fixed Gauss-Legendre rule on pieces short against the turning rate |M| + lambda.
-    const auto d3_at = [&](const T& sigma) {
-      return stationary_ ? stationary_frame(sigma).d3 : angles_and_frame(sigma, phase(lambda_ * sigma + u0_)).d3;
-    };
-    st.R = Vec3<T>(fixed_quadrature([&](const T& sigma) { return d3_at(sigma)[0]; }, s),
-                   fixed_quadrature([&](const T& sigma) { return d3_at(sigma)[1]; }, s), RZ);
+    // Weak force: (M(0) - M(s))/F would lose log10(|M|/(F s)) digits; the state is integrated
+    // instead (at the working precision, O(|s| (|M| + lambda)) work).
+    st.R = position_by_integration(s);
   } else {
     // F = 0: M is constant and d3 turns about it at the rate |M| (a helix), in closed form.
     const T w = sqrt(M0_.squaredNorm());

@@ -100,9 +100,18 @@ class EllipticModulus {
       out.at_r = separatrix(u);
       return out;
     }
-    const double turns = to_double(u / (2 * K_));
-    out.period = std::lround(turns);
+    // The period from the double rounding of u / 2K, then corrected at the working precision:
+    // within double's epsilon of u = (2j + 1) K the rounding may pick the neighbouring period,
+    // and |r| > K would put am(r) past +-pi/2, where the integrals built on cn^2 mirror it.
+    out.period = std::lround(to_double(u / (2 * K_)));
     out.r = u - 2 * T(static_cast<double>(out.period)) * K_;
+    if (out.r > K_) {
+      ++out.period;
+      out.r -= 2 * K_;
+    } else if (out.r < -K_) {
+      --out.period;
+      out.r += 2 * K_;
+    }
     out.at_r = sncndn_near(out.r);
     return out;
   }
@@ -166,9 +175,20 @@ ReducedAmplitude<T> reduce_amplitude(const T& phi) {
   using std::abs;
   const T pi = ScalarTraits<T>::pi();
   // No reduction for |phi| <= pi/2: phi = fl(pi/2) would round to j = 1 and lose r's accuracy.
-  const long j = (abs(phi) <= pi / 2) ? 0 : std::lround(to_double(phi / pi));
-  const T r = phi - T(static_cast<double>(j)) * pi;
-  return {j, sin(r), cos(r)};
+  // Otherwise j from the double rounding of phi / pi, corrected at the working precision so that
+  // |r| <= pi/2 (within double's epsilon of a half-integer the rounding may miss by one).
+  const T half_pi = pi / 2;
+  long j = (abs(phi) <= half_pi) ? 0 : std::lround(to_double(phi / pi));
+  T r = phi - T(static_cast<double>(j)) * pi;
+  if (r > half_pi) {
+    ++j;
+    r -= pi;
+  } else if (r < -half_pi) {
+    --j;
+    r += pi;
+  }
+  const auto [sin_r, cos_r] = sincos(r);
+  return {j, sin_r, cos_r};
 }
 
 /// F(phi|m) with m1 = 1 - m given.

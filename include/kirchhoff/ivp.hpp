@@ -124,6 +124,15 @@ inline void set_precision(T& x, int bits) {
     (void)x, (void)bits;
 }
 
+/// x = 0 at x's precision (assigning an Mpfr would take the source's precision).
+template <class T>
+inline void set_zero(T& x) {
+  if constexpr (std::is_same_v<T, Mpfr>)
+    mpfr_set_zero(x.backend().data(), 1);
+  else
+    x = T(0);
+}
+
 /// dst = src rounded to dst's precision.
 template <class T>
 inline void assign_rounded(T& dst, const T& src) {
@@ -302,6 +311,7 @@ class TaylorIvp {
       series(w, c);
       ++stats_.steps;
       h = step_size(c, log_eps_over_n);
+      if constexpr (IsJet<T>::value) h = T(h.a);  // the step carries no derivative: the solution does not depend on it
       if (!(h > 0))
         throw std::runtime_error("TaylorIvp::integrate: no step size (non-finite coefficients) at s = " +
                                  std::to_string(to_double(s)));
@@ -336,7 +346,7 @@ class TaylorIvp {
       for (Vec3<T>& v : kappa)
         for (int a = 0; a < 3; ++a) detail::set_precision(v[a], bits);
       for (T* x : {&F[0], &F[1], &F[2], &b, &m3, &pos, &neg}) {
-        *x = 0;
+        detail::set_zero(*x);
         detail::set_precision(*x, bits);
       }
     }
@@ -351,9 +361,9 @@ class TaylorIvp {
     for (int k = 0; k < n; ++k) {
       T& m1 = w.m1[k];
       T& m2 = w.m2[k];
-      m1 = 0;
-      m2 = 0;
-      w.m3 = 0;
+      detail::set_zero(m1);
+      detail::set_zero(m2);
+      detail::set_zero(w.m3);
       for (int j = 0; j <= k; ++j) {
         const Vec3<T>& M = c[j].M;
         const RodIvpState<T>& d = c[k - j];
@@ -366,7 +376,7 @@ class TaylorIvp {
       detail::quotient(w.m3b[k], w.m3, w.b);
       Vec3<T>& kappa = w.kappa[k];
       for (int a = 0; a < 3; ++a) {
-        kappa[a] = 0;
+        detail::set_zero(kappa[a]);
         for (int j = 0; j <= k; ++j) {
           const RodIvpState<T>& d = c[k - j];
           detail::add_product(kappa[a], w.m1[j], d.d1[a]);
@@ -380,8 +390,8 @@ class TaylorIvp {
         Vec3<T>& out = detail::block(next, i);
         for (int a = 0; a < 3; ++a) {
           const int a1 = (a + 1) % 3, a2 = (a + 2) % 3;
-          w.pos = 0;
-          w.neg = 0;
+          detail::set_zero(w.pos);
+          detail::set_zero(w.neg);
           for (int j = 0; j <= k; ++j) {
             const Vec3<T>& kj = w.kappa[j];
             const Vec3<T>& dj = detail::block(c[k - j], i);
@@ -394,12 +404,12 @@ class TaylorIvp {
       const Vec3<T>& d3 = c[k].d3;  // R' = d3, M' = F x d3
       for (int a = 0; a < 3; ++a) {
         const int a1 = (a + 1) % 3, a2 = (a + 2) % 3;
-        w.pos = 0;
-        w.neg = 0;
+        detail::set_zero(w.pos);
+        detail::set_zero(w.neg);
         detail::add_product(w.pos, F[a1], d3[a2]);
         detail::add_product(w.neg, F[a2], d3[a1]);
         detail::difference_over(next.M[a], w.pos, w.neg, k1);
-        w.neg = 0;
+        detail::set_zero(w.neg);
         detail::difference_over(next.R[a], d3[a], w.neg, k1);
       }
     }

@@ -137,6 +137,19 @@ bool is_finite(const T& x) {
   return std::isfinite(to_double(x)) ;
 }
 
+/// x rounded to the working precision: for Mpfr the current default precision (Boost 1.74 gives
+/// the result of an operation the largest precision of its operands, so an input of another
+/// precision would silently change the precision of everything computed from it); the
+/// identity for every other scalar.
+template <class T>
+T at_working_precision(const T& x) {
+  if constexpr (std::is_same_v<T, Mpfr>) {
+    return Mpfr(x, Mpfr::default_precision());
+  } else {
+    return x;
+  }
+}
+
 /// sin(x) and cos(x) together (one MPFR call for Mpfr, where each costs as much as ~40 products).
 template <class T>
 std::pair<T, T> sincos(const T& x) {

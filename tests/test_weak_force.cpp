@@ -1,0 +1,166 @@
+// Boundary problems through force = 0: rods bent by end moments alone (arcs, helices) and the
+// straight rod, whose solutions have an internal force of exactly zero. The closed form's axis
+// Z = force / |force| is not differentiable there; in the weak-force regime the state at L is
+// integrated from the left end instead (BoundaryProblem::end_state), which is. Tested: the
+// Jacobian at force = 0 in ceres::Jet against central differences at twice the precision, and
+// solves from the exact solution and from nearby starts with force exactly 0, in double and at
+// 256 bits.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "kirchhoff/boundary.hpp"
+#include "kirchhoff/solver.hpp"
+#include "support/problems.hpp"
+
+namespace kirchhoff {
+namespace {
+
+
+using test::scaled_problem;
+
+Decimal3 decimal3(const Vec3<Mpfr>& v) {
+  Decimal3 out;
+  for (int i = 0; i < 3; ++i) out[i] = Decimal(to_decimal_string(v[i]), to_double(v[i]));
+  return out;
+}
+
+/// The clamped-clamped problem whose right end is that of the rod with left-end force 0 and
+/// moment m (a helix about m; an arc when m is normal to d3), generated at 512 bits.
+ProblemSpec pure_moment_problem(double length, const Vec3<double>& m) {
+  ProblemSpec spec = scaled_problem(ProblemKind::ClampedClamped, length);
+  spec.right_position = Decimal3{0.0, 0.0, 0.0};  // placeholders until the end is known
+  spec.right_d1 = spec.left_d1;
+  spec.right_d2 = spec.left_d2;
+  MpfrPrecisionGuard guard(512);
+  const BoundaryProblem<Mpfr> generator(spec);
+  const std::vector<Mpfr> truth{Mpfr(0), Mpfr(0), Mpfr(0), Mpfr(m[0]), Mpfr(m[1]), Mpfr(m[2])};
+  const RodIvpState<Mpfr> end = generator.end_state<Mpfr>(truth.data());
+  spec.right_position = decimal3(end.R);
+  spec.right_d1 = decimal3(end.d1);
+  spec.right_d2 = decimal3(end.d2);
+  return spec;
+}
+
+/// d r / d x at force 0 in ceres::Jet (as the ceres stage sees it) against central differences at
+/// 106 bits with step 1e-15 (truncation ~1e-30, rounding ~1e-17): equal to 1e-10 (measured: 2e-12,
+/// the double Taylor integration's own error carried into the derivative parts).
+TEST(WeakForce, JetJacobianAtZeroForceMatchesFiniteDifferences) {
+  const ProblemSpec spec = pure_moment_problem(4.0, Vec3<double>(0.2, 0.6, 0.8));
+  const BoundaryProblem<double> problem(spec);
+  using Jet = ceres::Jet<double, 6>;
+  const std::vector<double> x{0, 0, 0, 0.2, 0.6, 0.8};
+  std::vector<Jet> xj(6), rj(9);
+  for (int j = 0; j < 6; ++j) xj[j] = Jet(x[j], j);
+  problem.residual<Jet>(xj.data(), rj.data());
+
+  MpfrPrecisionGuard guard(106);
+  const BoundaryProblem<Mpfr> precise(spec);
+  const Mpfr h("1e-15");
+  for (int j = 0; j < 6; ++j) {
+    std::vector<Mpfr> xp, xm, rp(9), rm(9);
+    for (double v : x) xp.push_back(Mpfr(v));
+    xm = xp;
+    xp[j] += h;
+    xm[j] -= h;
+    precise.residual<Mpfr>(xp.data(), rp.data());
+    precise.residual<Mpfr>(xm.data(), rm.data());
+    for (int i = 0; i < 9; ++i) {
+      const double fd = to_double(Mpfr((rp[i] - rm[i]) / (2 * h)));
+      ASSERT_TRUE(std::isfinite(rj[i].v[j])) << "dr" << i << "/d" << test::kForceMomentNames[j];
+      EXPECT_NEAR(rj[i].v[j], fd, 1e-10) << "dr" << i << "/d" << test::kForceMomentNames[j];
+    }
+  }
+}
+
+struct PureMomentCase {
+  const char* name;
+  ProblemKind kind;
+  double length;
+  Vec3<double> moment;  // left-end moment of the solution (force 0)
+  /// The straight clamped-pinned rod is one of a family (any axial force keeps it straight):
+  /// Levenberg-Marquardt drifts along it to the buckling load, so it is polished alone (minimum-
+  /// norm Newton steps stay next to the start).
+  std::vector<std::string> stages{"ceres", "polish"};
+};
+
+void PrintTo(const PureMomentCase& c, std::ostream* out) { *out << c.name; }
+
+class PureMoment : public ::testing::TestWithParam<PureMomentCase> {
+ protected:
+  ProblemSpec problem(const std::vector<double>& start) const {
+    const PureMomentCase& c = GetParam();
+    ProblemSpec spec;
+    if (c.kind == ProblemKind::ClampedClamped) {
+      spec = pure_moment_problem(c.length, c.moment);
+    } else {  // clamped-pinned: M(L) = 0 with force 0 leaves only the straight rod
+      spec = scaled_problem(ProblemKind::ClampedPinned, c.length);
+      spec.right_position = Decimal3{0.0, 0.0, c.length};
+    }
+    for (int i = 0; i < 6; ++i) spec.start[test::kForceMomentNames[i]] = Decimal(start[i]);
+    spec.solver.stages = c.stages;
+    return spec;
+  }
+  std::vector<double> truth() const {
+    const Vec3<double>& m = GetParam().moment;
+    return {0, 0, 0, m[0], m[1], m[2]};
+  }
+  /// The truth with the moment moved by 1e-2 and the force exactly 0.
+  std::vector<double> nearby() const {
+    std::vector<double> x = truth();
+    x[3] += 0.01;
+    x[4] -= 0.01;
+    x[5] += 0.005;
+    return x;
+  }
+};
+
+template <class T>
+SolveSummary<T> solve_from(const ProblemSpec& spec, double tolerance) {
+  SolveOptions o;
+  o.stages = spec.solver.stages;
+  o.tolerance = tolerance;
+  return solve<T>(spec, o);
+}
+
+TEST_P(PureMoment, SolvesInDoubleFromTheSolutionAndFromNearbyStarts) {
+  for (const std::vector<double>& start : {truth(), nearby()}) {
+    const SolveSummary<double> s = solve_from<double>(problem(start), 1e-12);
+    ASSERT_EQ(s.status, SolveStatus::Converged) << s.BriefReport();
+    // The straight clamped-pinned rod is one of a family (any axial force): only the moment is
+    // fixed, to the conditioning of the family's members (1e-12 x ~1e3).
+    const bool family = GetParam().kind == ProblemKind::ClampedPinned;
+    for (int i = family ? 3 : 0; i < 6; ++i) EXPECT_NEAR(s.unknowns[i], truth()[i], family ? 1e-8 : 1e-9) << test::kForceMomentNames[i];
+  }
+}
+
+TEST_P(PureMoment, SolvesAt256BitsFromTheSolutionAndFromNearbyStarts) {
+  // The straight pinned rod from the nearby start: its bent neighbours make the family direction
+  // only nearly null, and the minimum-norm Newton step runs along it to a buckling load (measured:
+  // force_z = -6.63, |r| stalled at 1.4e-25); only the start at the solution is tested there.
+  const bool family = GetParam().kind == ProblemKind::ClampedPinned;
+  for (const std::vector<double>& start : family ? std::vector<std::vector<double>>{truth()}
+                                                 : std::vector<std::vector<double>>{truth(), nearby()}) {
+    MpfrPrecisionGuard guard(256);
+    const SolveSummary<Mpfr> s = solve_from<Mpfr>(problem(start), 1e-70);
+    ASSERT_EQ(s.status, SolveStatus::Converged) << s.BriefReport();
+    EXPECT_LE(s.residual_norm, Mpfr("1e-70"));
+    for (int i = family ? 3 : 0; i < 6; ++i)
+      EXPECT_LE(to_double(Mpfr(abs(s.unknowns[i] - Mpfr(truth()[i])))), family ? 1e-60 : 1e-65) << test::kForceMomentNames[i];
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Rods, PureMoment,
+    ::testing::Values(PureMomentCase{"half_circle", ProblemKind::ClampedClamped, M_PI, Vec3<double>(0, 1, 0)},
+                      PureMomentCase{"helix", ProblemKind::ClampedClamped, 6.0, Vec3<double>(0, 0.6, 0.8)},
+                      PureMomentCase{"twisted_arc", ProblemKind::ClampedClamped, 2.0, Vec3<double>(0.3, -0.5, 0.2)},
+                      PureMomentCase{"straight_pinned", ProblemKind::ClampedPinned, 3.0, Vec3<double>(0, 0, 0), {"polish"}}),
+    [](const ::testing::TestParamInfo<PureMomentCase>& info) { return std::string(info.param.name); });
+
+}  // namespace
+}  // namespace kirchhoff
