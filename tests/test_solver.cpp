@@ -62,9 +62,10 @@ TEST_P(PaperColumn, SolvesInDoubleAnd256BitsAndShootingAgrees) {
   const BoundaryProblem<double> problem(spec);
   Rk8pdOptions ivp;
   ivp.rel_tol = 1e-12;
-  const SolveSummary<double> shot = solve_by_shooting(problem, d.unknowns, options({"ceres"}, 1e-8), ivp);
+  const SolveSummary<double> shot = solve_by_shooting(problem, d.unknowns, options({"ceres"}, 1e-12), ivp);
   ASSERT_EQ(shot.status, SolveStatus::Converged) << shot.BriefReport();
-  for (int i = 0; i < 2; ++i) EXPECT_NEAR(d.unknowns[i], shot.unknowns[i], 1e-8);
+  // The README's figure: the shooting baseline agrees to 1e-12 (kirchhoff paper prints ~3e-14).
+  for (int i = 0; i < 2; ++i) EXPECT_NEAR(d.unknowns[i], shot.unknowns[i], 1e-12);
 }
 
 INSTANTIATE_TEST_SUITE_P(Table1, PaperColumn,
@@ -79,8 +80,11 @@ TEST(PaperExample, TwoDistinctRootsAtL10) {
   ASSERT_TRUE(a.IsSolutionUsable()) << a.BriefReport();
   ASSERT_TRUE(b.IsSolutionUsable()) << b.BriefReport();
   EXPECT_GT(std::hypot(a.unknowns[0] - b.unknowns[0], a.unknowns[1] - b.unknowns[1]), 0.1);
-  EXPECT_NEAR(b.unknowns[0], -0.2583, 1e-4);
-  EXPECT_NEAR(b.unknowns[1], -0.3740, 1e-4);
+  // Both roots pinned to the digits `kirchhoff paper` prints.
+  EXPECT_NEAR(a.unknowns[0], -0.021127, 1e-6);
+  EXPECT_NEAR(a.unknowns[1], 0.128277, 1e-6);
+  EXPECT_NEAR(b.unknowns[0], -0.258332, 1e-6);
+  EXPECT_NEAR(b.unknowns[1], -0.374072, 1e-6);
   MpfrPrecisionGuard guard(256);
   for (const auto* root : {&a, &b}) {
     const SolveSummary<Mpfr> m = solve<Mpfr>(paper_problem(10, root->unknowns[0], root->unknowns[1]),
