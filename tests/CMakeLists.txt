@@ -32,6 +32,8 @@ kirchhoff_add_test(test_solver LABEL unit SOURCES test_solver.cpp)
 kirchhoff_add_test(test_turning_points LABEL mpfr SOURCES test_turning_points.cpp)
 kirchhoff_add_test(test_separatrix LABEL mpfr SOURCES test_separatrix.cpp)
 kirchhoff_add_test(test_weak_force LABEL unit SOURCES test_weak_force.cpp)
+kirchhoff_add_test(test_reference_table LABEL unit SOURCES test_reference_table.cpp)
+target_compile_definitions(test_reference_table PRIVATE KIRCHHOFF_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 if(TARGET kirchhoff_io)
   kirchhoff_add_test(test_io LABEL unit SOURCES test_io.cpp)
   target_link_libraries(test_io PRIVATE kirchhoff_io)
@@ -43,3 +45,7 @@ endif()
 add_test(NAME package_consumer
   COMMAND sh -c "${CMAKE_COMMAND} --install '${PROJECT_BINARY_DIR}' --prefix '${PROJECT_BINARY_DIR}/consumer-prefix' > /dev/null && ${CMAKE_COMMAND} -S '${PROJECT_SOURCE_DIR}/examples/consumer' -B '${PROJECT_BINARY_DIR}/consumer-build' -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH='${PROJECT_BINARY_DIR}/consumer-prefix' > /dev/null && ${CMAKE_COMMAND} --build '${PROJECT_BINARY_DIR}/consumer-build' > /dev/null && '${PROJECT_BINARY_DIR}/consumer-build/consumer'")
 set_tests_properties(package_consumer PROPERTIES LABELS slow TIMEOUT 600)
+
+# The generator of tests/data/reference_states.txt (run by hand; see its header).
+add_executable(make_reference_states EXCLUDE_FROM_ALL data/make_reference_states.cpp)
+target_link_libraries(make_reference_states PRIVATE kirchhoff::kirchhoff)
