@@ -30,6 +30,28 @@ std::string shortest_round_trip(double v) {
 
 Decimal::Decimal(double v) : text(shortest_round_trip(v)), value(v) {}
 
+const std::vector<std::string>& unknown_names(ProblemKind kind, bool degenerate) {
+  static const std::vector<std::string> loaded{"M3", "P"}, loaded_degenerate{"kappa1", "kappa2"},
+      position{"Mz", "M3", "beta0", "P"},
+      loads{"force_x", "force_y", "force_z", "moment_x", "moment_y", "moment_z"};
+  switch (kind) {
+    case ProblemKind::ClampedLoaded: return degenerate ? loaded_degenerate : loaded;
+    case ProblemKind::ClampedPosition: return position;
+    case ProblemKind::ClampedPinned:
+    case ProblemKind::ClampedClamped: return loads;
+  }
+  return loads;
+}
+
+std::vector<std::string> start_names(ProblemKind kind) {
+  std::vector<std::string> names = unknown_names(kind);
+  if (kind == ProblemKind::ClampedLoaded) {
+    const std::vector<std::string>& degenerate = unknown_names(kind, true);
+    names.insert(names.end(), degenerate.begin(), degenerate.end());
+  }
+  return names;
+}
+
 std::string to_string(ProblemKind kind) {
   for (const auto& [k, name] : kKindNames)
     if (k == kind) return name;

@@ -117,6 +117,19 @@ TEST(ProblemIo, ParsesOtherKinds) {
 
   json clamped = with(kPaperProblem, "/kind", "clamped-clamped");
   clamped = with(clamped, "/right", {{"position", {1, 2, 3}}, {"d1", {1, 0, 0}}, {"d2", {0, 0, 1}}});
+  EXPECT_EQ(problem_field(clamped.dump()), "start.M3");  // the paper's unknowns are not this kind's
+  clamped["start"] = {{"force_x", 0.1}, {"moment_y", 0.2}};
+  EXPECT_EQ(io::parse_problem_text(clamped.dump()).start.size(), 2u);
+  EXPECT_EQ(problem_field(with(clamped, "/start/Q", 1).dump()), "start.Q");
+
+  // The degenerate clamped-loaded problem (d3 along the force) takes its start by the library's
+  // names for it, kappa1 and kappa2.
+  json straight = with(kPaperProblem, "/start", {{"kappa1", 0.01}, {"kappa2", -0.02}});
+  straight = with(straight, "/left/d1", {1, 0, 0});
+  straight = with(straight, "/left/d2", {0, 1, 0});  // d3 = e_z, along the force (0, 0, -2)
+  const ProblemSpec degenerate = io::parse_problem_text(straight.dump());
+  EXPECT_EQ(BoundaryProblem<double>(degenerate).unknown_names()[0], "kappa1");
+  EXPECT_EQ(BoundaryProblem<double>(degenerate).start()[1], -0.02);
   EXPECT_EQ(io::parse_problem_text(clamped.dump()).right_d2->at(2).value, 1.0);
   EXPECT_EQ(problem_field(with(clamped, "/right/d2", {1, 0, 0}).dump()), "right.d2");
 }

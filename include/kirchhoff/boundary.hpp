@@ -211,12 +211,12 @@ BoundaryProblem<D>::BoundaryProblem(const ProblemSpec& spec) : kind_(spec.kind) 
       left_moment_guess = right_moment_ + length_ * left_d3_.cross(right_force_);
       const D k1 = left_moment_guess.dot(left_d1_), k2 = left_moment_guess.dot(left_d2_);
       if (degenerate_) {
-        names_ = {"kappa1", "kappa2"};
+        names_ = kirchhoff::unknown_names(kind_, true);
         start_ = {k1, k2};
       } else {
         // P = beta'(0) = kappa1 sin(gamma0) + kappa2 cos(gamma0) (eqn 2 at s = 0, alpha0 = 0).
         const D g0 = atan2(left_d1_.dot(Y), left_d1_.dot(Y.cross(left_d3_)));
-        names_ = {"M3", "P"};
+        names_ = kirchhoff::unknown_names(kind_);
         start_ = {left_moment_guess.dot(left_d3_), k1 * sin(g0) + k2 * cos(g0)};
       }
       break;
@@ -231,7 +231,7 @@ BoundaryProblem<D>::BoundaryProblem(const ProblemSpec& spec) : kind_(spec.kind) 
       const Vec3<D> n = left_d3_.cross(chord);
       const D nn = sqrt(n.squaredNorm());
       position_axis_y_ = (nn > 1e-8 * sqrt(chord.squaredNorm())) ? Vec3<D>(n / nn) : left_d2_;
-      names_ = {"Mz", "M3", "beta0", "P"};
+      names_ = kirchhoff::unknown_names(kind_);
       // beta0: the angle from Z to d3L, Z along the chord; a small bending rate.
       const D cn = sqrt(chord.squaredNorm());
       const D beta0 = cn > 0 ? D(atan2(nn, left_d3_.dot(chord))) : D(0);
@@ -247,7 +247,7 @@ BoundaryProblem<D>::BoundaryProblem(const ProblemSpec& spec) : kind_(spec.kind) 
         need(spec.right_d2.has_value(), "right.d2");
         detail::set_frame(*spec.right_d1, *spec.right_d2, "right", right_d1_, right_d2_, frame_adjustment_);
       }
-      names_ = {"force_x", "force_y", "force_z", "moment_x", "moment_y", "moment_z"};
+      names_ = kirchhoff::unknown_names(kind_);
       // A tension of the order of the bending scale 1/L^2 along the chord, no moment.
       Vec3<D> chord = right_position_ - left_position_;
       const D cn = sqrt(chord.squaredNorm());

@@ -63,6 +63,13 @@ struct ClosedFormSpec {
 };
 
 std::string to_string(ProblemKind kind);
+
+/// The unknowns of a kind, in the order of the solver's vector (the one list the library and the
+/// reader share). `degenerate`: the clamped-loaded variant with d3 at the clamp along the force,
+/// whose unknowns are the initial bending curvatures.
+const std::vector<std::string>& unknown_names(ProblemKind kind, bool degenerate = false);
+/// Every name a problem file's `start` of that kind may give (both variants of clamped-loaded).
+std::vector<std::string> start_names(ProblemKind kind);
 /// Throws InvalidInput("kind", ...) for an unknown name.
 ProblemKind problem_kind_from_string(const std::string& name);
 

@@ -316,26 +316,13 @@ SolverSpec read_solver(const json& node, const std::string& path, const std::set
   return solver;
 }
 
-/// The unknowns a kind's `start` may name; empty: any name (kinds beyond the paper, whose
-/// unknowns their solvers document).
-std::vector<std::string> start_names(ProblemKind kind) {
-  switch (kind) {
-    case ProblemKind::ClampedLoaded: return {"M3", "P"};
-    case ProblemKind::ClampedPosition: return {"Mz", "M3", "beta0", "P"};
-    default: return {};
-  }
-}
-
 std::map<std::string, Decimal> read_start(const json& node, const std::string& path, ProblemKind kind) {
   ObjectReader reader(node, path);
   std::map<std::string, Decimal> start;
-  const std::vector<std::string> names = start_names(kind);
-  if (names.empty()) {
-    for (const auto& [key, value] : node.items()) start[key] = reader.decimal(key);
-  } else {
-    for (const std::string& name : names)
-      if (auto value = reader.optional_decimal(name)) start[name] = *value;
-  }
+  // The library's names (both variants of clamped-loaded: which one applies is known only once
+  // the geometry is; BoundaryProblem then refuses the other's names).
+  for (const std::string& name : start_names(kind))
+    if (auto value = reader.optional_decimal(name)) start[name] = *value;
   reader.finish();
   return start;
 }
