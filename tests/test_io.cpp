@@ -343,6 +343,34 @@ TEST(SolveJson, FrameOff1e13IsAdjustedAndReported) {
   }
 }
 
+/// Above 53 bits the "decimal" part repeats every reported quantity of a solve, the ends and the
+/// samples included, with all the digits of the working precision (PROBLEM_FORMAT.md, "Results").
+TEST(SolveJson, DecimalPartRepeatsEndsAndSamples) {
+  MpfrPrecisionGuard guard(256);
+  const ProblemSpec spec = io::parse_problem_text(kPaperProblem.dump());
+  const BoundaryProblem<Mpfr> problem(spec);
+  const BoundaryProblem<double> problem_double(spec);
+  SolveOptions options = SolveOptions::from_spec(spec.solver);
+  options.stages = {"simplex", "ceres", "polish"};
+  options.tolerance = 1e-60;
+  const SolveSummary<Mpfr> summary = solve<Mpfr>(problem, problem_double, problem.start(), options);
+  ASSERT_EQ(summary.status, SolveStatus::Converged) << summary.BriefReport();
+  const nlohmann::ordered_json result = io::solve_result_json(problem, summary, 256, 4);
+  ASSERT_TRUE(result.contains("decimal"));
+  const nlohmann::ordered_json& decimal = result["decimal"];
+  for (const char* end : {"left", "right"})
+    for (const char* key : {"position", "d1", "d2", "force", "moment"}) {
+      ASSERT_TRUE(decimal["ends"][end][key].is_array()) << end << "." << key;
+      EXPECT_EQ(decimal["ends"][end][key].size(), 3u);
+      EXPECT_DOUBLE_EQ(std::stod(decimal["ends"][end][key][0].get<std::string>()),
+                       result["ends"][end][key][0].get<double>());
+    }
+  ASSERT_EQ(decimal["samples"]["position"].size(), 5u);
+  const std::string x = decimal["samples"]["position"][4][0].get<std::string>();
+  EXPECT_GE(x.size(), 70u);  // every digit of 256 bits
+  EXPECT_DOUBLE_EQ(std::stod(x), result["samples"]["position"][4][0].get<double>());
+}
+
 #ifdef KIRCHHOFF_PROGRAM
 /// The program run on files; exit status, standard output and the lines of standard error.
 struct ProgramRun {

@@ -5,7 +5,9 @@
 /// the Jacobian with the dimension of the solution family, the frame adjustment (frame.hpp) and the
 /// warnings; "decimal" above 53 bits.
 
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -37,6 +39,18 @@ nlohmann::ordered_json solve_result_json(const BoundaryProblem<T>& problem, cons
                                 {"precision_bits", bits}};
   const bool usable_point = summary.status != SolveStatus::Failed;
   const PlacedRod<T> placed = problem.template place<T>(summary.unknowns.data());
+  // Ends and centreline samples in T, encoded below in both forms (the "decimal" part repeats them).
+  std::optional<std::pair<EndState<T>, EndState<T>>> ends;
+  std::vector<T> sample_s;
+  std::vector<Vec3<T>> sample_position;
+  if (usable_point) {
+    ends = problem.ends(summary.unknowns);
+    const ClosedFormRod<T> rod(placed.parameters);
+    for (int i = 0; samples > 0 && i <= samples; ++i) {
+      sample_s.push_back(problem.length() * T(i) / T(samples));
+      sample_position.push_back(placed.origin + placed.axes * rod.state(sample_s.back()).R);
+    }
+  }
   add_reported_quantities(result, bits, [&](NumberForm form) {
     nlohmann::ordered_json q;
     nlohmann::ordered_json unknowns = nlohmann::ordered_json::object();
@@ -51,6 +65,15 @@ nlohmann::ordered_json solve_result_json(const BoundaryProblem<T>& problem, cons
                         {"H", encode_number(rod.energy(), form, "integrals.H")}};
       q["residual_norm"] = encode_number(summary.residual_norm, form, "residual_norm");
       q["cost"] = encode_number(summary.cost, form, "cost");
+      q["ends"] = {{"left", end_json(ends->first, form, "ends.left")}, {"right", end_json(ends->second, form, "ends.right")}};
+      if (samples > 0) {
+        nlohmann::ordered_json s = nlohmann::ordered_json::array(), position = nlohmann::ordered_json::array();
+        for (std::size_t i = 0; i < sample_s.size(); ++i) {
+          s.push_back(encode_number(sample_s[i], form, "samples.s"));
+          position.push_back(encode_vector(sample_position[i], form, "samples.position"));
+        }
+        q["samples"] = {{"s", s}, {"position", position}};
+      }
     }
     return q;
   });
@@ -74,22 +97,6 @@ nlohmann::ordered_json solve_result_json(const BoundaryProblem<T>& problem, cons
     warnings.push_back("frames adjusted to the nearest rotation by " + Decimal(problem.frame_adjustment()).text +
                        " (above 1e-15)");
   result["warnings"] = warnings;
-  if (usable_point) {
-    const auto [left, right] = problem.ends(summary.unknowns);
-    result["ends"] = {{"left", end_json(left, NumberForm::Json, "ends.left")},
-                      {"right", end_json(right, NumberForm::Json, "ends.right")}};
-    if (samples > 0) {
-      const ClosedFormRod<T> rod(placed.parameters);
-      nlohmann::ordered_json s = nlohmann::ordered_json::array(), position = nlohmann::ordered_json::array();
-      for (int i = 0; i <= samples; ++i) {
-        const T si = problem.length() * T(i) / T(samples);
-        const Vec3<T> R = placed.origin + placed.axes * rod.state(si).R;
-        s.push_back(encode_number(si, NumberForm::Json, "samples.s"));
-        position.push_back(encode_vector(R, NumberForm::Json, "samples.position"));
-      }
-      result["samples"] = {{"s", s}, {"position", position}};
-    }
-  }
   return result;
 }
 
