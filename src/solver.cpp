@@ -235,6 +235,7 @@ T norm(const std::vector<T>& r) {
 template <class T>
 std::vector<T> newton_polish(const BoundaryProblem<T>& problem, std::vector<T> x, int max_evaluations,
                              StageSummary& stage) {
+  using std::abs;
   std::vector<T> r;
   int evals = 1;
   if (!detail::try_residual(problem, x, r)) {
@@ -259,6 +260,15 @@ std::vector<T> newton_polish(const BoundaryProblem<T>& problem, std::vector<T> x
     // Minimum-norm Gauss-Newton step: Newton for square systems, the nearest member of the
     // solution family for under-determined ones (clamped-position).
     const VectorT<T> dx = J.completeOrthogonalDecomposition().solve(rv);
+    // A step below a few ulps of x cannot lower |r|: the residual is at its rounding floor, and the
+    // halvings below would only spend evaluations.
+    bool below_precision = true;
+    for (std::size_t j = 0; j < x.size(); ++j)
+      if (abs(dx[j]) > 4 * ScalarTraits<T>::epsilon() * std::max<T>(T(1), T(abs(x[j])))) below_precision = false;
+    if (below_precision) {
+      stage.message = "step below the working precision";
+      break;
+    }
     bool improved = false;
     T t(1);
     for (int halving = 0; halving < 12; ++halving, t /= 2) {
