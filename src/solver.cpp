@@ -13,6 +13,7 @@
 
 #include <cstdio>
 #include <functional>
+#include <new>
 #include <memory>
 #include <sstream>
 #include <type_traits>
@@ -146,6 +147,8 @@ struct CeresResidual {
   bool operator()(const J* x, J* r) const {
     try {
       problem->residual<J>(x, r);
+    } catch (const std::bad_alloc&) {
+      throw;  // out of memory is not an infeasible iterate
     } catch (const std::exception&) {
       return false;
     }
@@ -360,6 +363,8 @@ struct ShootingResidual {
       const auto end = integrate_rk8pd(problem->initial_state(x), problem->force(x), problem->twist_ratio(),
                                        {problem->length()}, ivp);
       problem->end_residual<double>(end.back(), r.data());
+    } catch (const std::bad_alloc&) {
+      throw;  // out of memory is not an infeasible iterate
     } catch (const std::exception&) {
       return false;
     }

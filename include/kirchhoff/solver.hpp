@@ -10,6 +10,7 @@
 /// above the tolerance.
 
 #include <chrono>
+#include <new>
 #include <limits>
 #include <string>
 #include <vector>
@@ -100,6 +101,8 @@ bool try_residual(const BoundaryProblem<T>& problem, const std::vector<T>& x, st
   r.assign(problem.num_residuals(), T(0));
   try {
     problem.template residual<T>(x.data(), r.data());
+  } catch (const std::bad_alloc&) {
+    throw;  // out of memory is not an infeasible iterate
   } catch (const std::exception&) {
     return false;
   }
