@@ -371,6 +371,29 @@ TEST(SolveJson, DecimalPartRepeatsEndsAndSamples) {
   EXPECT_DOUBLE_EQ(std::stod(x), result["samples"]["position"][4][0].get<double>());
 }
 
+/// A solved rod with force 0 and moment 0 (the straight clamped-pinned rod, whose closed-form axes
+/// are undefined) is reported like any other: integrals, ends and samples from the route the
+/// residual took (once "P: must be finite", exit 2).
+TEST(SolveJson, StraightRodWithoutLoadIsReported) {
+  json straight = with(kPaperProblem, "/kind", "clamped-pinned");
+  straight["rod"] = {{"length", 3.0}, {"twist_ratio", 0.8}};
+  straight["left"] = {{"position", {0, 0, 0}}, {"d1", {1, 0, 0}}, {"d2", {0, 1, 0}}};
+  straight["right"] = {{"position", {0, 0, 3}}};
+  straight["start"] = {{"force_x", 0}, {"force_y", 0}, {"force_z", 0}, {"moment_x", 0}, {"moment_y", 0}, {"moment_z", 0}};
+  const ProblemSpec spec = io::parse_problem_text(straight.dump());
+  const BoundaryProblem<double> problem(spec);
+  SolveOptions options;
+  options.stages = {"polish"};
+  const SolveSummary<double> summary = solve<double>(problem, problem, problem.start(), options);
+  ASSERT_EQ(summary.status, SolveStatus::Converged) << summary.BriefReport();
+  const nlohmann::ordered_json result = io::solve_result_json(problem, summary, 53, 3);
+  EXPECT_EQ(result["integrals"]["F"].get<double>(), 0.0);
+  EXPECT_EQ(result["integrals"]["H"].get<double>(), 0.0);
+  EXPECT_EQ(result["samples"]["position"].size(), 4u);
+  EXPECT_NEAR(result["samples"]["position"][2][2].get<double>(), 2.0, 1e-15);
+  EXPECT_NEAR(result["ends"]["right"]["position"][2].get<double>(), 3.0, 1e-15);
+}
+
 #ifdef KIRCHHOFF_PROGRAM
 /// The program run on files; exit status, standard output and the lines of standard error.
 struct ProgramRun {

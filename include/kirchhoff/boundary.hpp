@@ -85,6 +85,17 @@ class BoundaryProblem {
   /// differentiable through force = 0 and force || d3L, where the closed form's axes are not.
   template <class S>
   RodIvpState<S> end_state(const S* x) const;
+  /// The states at the arc lengths s (0 <= s[0] <= s[1] <= ... <= L) in the global frame, by the
+  /// same route as end_state (closed form, or one integration with dense output).
+  template <class S>
+  std::vector<RodIvpState<S>> states(const S* x, const std::vector<S>& s) const;
+  /// The integrals F, Mz, M3 and H (scaled units) of the rod for the unknowns x, from the state at
+  /// s = 0 and the force, so that they exist wherever end_state does (also at force = 0 and force
+  /// along d3L, where the closed form's axes do not).
+  struct Integrals {
+    D F, Mz, M3, H;
+  };
+  Integrals integrals(const std::vector<D>& x) const;
   /// The residual from the state at s = L in the global frame (shared by the closed form and the
   /// shooting baseline, so that both solve exactly the same equations).
   template <class S>
@@ -385,6 +396,12 @@ PlacedRod<S> BoundaryProblem<D>::place(const S* x) const {
 template <class D>
 template <class S>
 RodIvpState<S> BoundaryProblem<D>::end_state(const S* x) const {
+  return states<S>(x, {cast<S>(length_)})[0];
+}
+
+template <class D>
+template <class S>
+std::vector<RodIvpState<S>> BoundaryProblem<D>::states(const S* x, const std::vector<S>& s) const {
   using std::sqrt;
   if (unknowns_are_left_loads()) {
     const Vec3<S> force(x[0], x[1], x[2]), moment(x[3], x[4], x[5]);
@@ -397,14 +414,29 @@ RodIvpState<S> BoundaryProblem<D>::end_state(const S* x) const {
       const RodIvpState<S> left{cast<S>(left_position_), cast<S>(left_d1_), cast<S>(left_d2_), cast<S>(left_d3_),
                                 moment};
       TaylorIvp<S> ivp(force, cast<S>(twist_ratio_));
-      return ivp.integrate(left, {cast<S>(length_)})[0];
+      return ivp.integrate(left, s);
     }
   }
   const PlacedRod<S> placed = place<S>(x);
   const ClosedFormRod<S> rod(placed.parameters);
-  const RodState<S> end = rod.state(cast<S>(length_));
   const Mat3<S>& axes = placed.axes;
-  return RodIvpState<S>{placed.origin + axes * end.R, axes * end.d1, axes * end.d2, axes * end.d3, axes * end.M};
+  std::vector<RodIvpState<S>> out;
+  for (const S& si : s) {
+    const RodState<S> st = rod.state(si);
+    out.push_back({placed.origin + axes * st.R, axes * st.d1, axes * st.d2, axes * st.d3, axes * st.M});
+  }
+  return out;
+}
+
+template <class D>
+typename BoundaryProblem<D>::Integrals BoundaryProblem<D>::integrals(const std::vector<D>& x) const {
+  using std::sqrt;
+  const RodIvpState<D> left = initial_state(x);
+  const Vec3<D> f = force(x);
+  const D F = sqrt(f.squaredNorm()), Mn = sqrt(left.M.squaredNorm());
+  // Z as the closed form takes it: along the force, without one along the (then constant) moment.
+  const Vec3<D> Z = F > 0 ? Vec3<D>(f / F) : (Mn > 0 ? Vec3<D>(left.M / Mn) : left_d3_);
+  return {F, left.M.dot(Z), left.M.dot(left_d3_), rod_invariants(left, f, twist_ratio_).H};
 }
 
 template <class D>

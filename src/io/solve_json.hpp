@@ -38,18 +38,17 @@ nlohmann::ordered_json solve_result_json(const BoundaryProblem<T>& problem, cons
                                 {"kind", to_string(summary.kind)},
                                 {"precision_bits", bits}};
   const bool usable_point = summary.status != SolveStatus::Failed;
-  const PlacedRod<T> placed = problem.template place<T>(summary.unknowns.data());
-  // Ends and centreline samples in T, encoded below in both forms (the "decimal" part repeats them).
+  // Integrals, ends and centreline samples in T, by the routes the residual takes (so they exist
+  // wherever it does), encoded below in both forms (the "decimal" part repeats them).
+  std::optional<typename BoundaryProblem<T>::Integrals> integrals;
   std::optional<std::pair<EndState<T>, EndState<T>>> ends;
   std::vector<T> sample_s;
-  std::vector<Vec3<T>> sample_position;
+  std::vector<RodIvpState<T>> sample_states;
   if (usable_point) {
+    integrals = problem.integrals(summary.unknowns);
     ends = problem.ends(summary.unknowns);
-    const ClosedFormRod<T> rod(placed.parameters);
-    for (int i = 0; samples > 0 && i <= samples; ++i) {
-      sample_s.push_back(problem.length() * T(i) / T(samples));
-      sample_position.push_back(placed.origin + placed.axes * rod.state(sample_s.back()).R);
-    }
+    for (int i = 0; samples > 0 && i <= samples; ++i) sample_s.push_back(problem.length() * T(i) / T(samples));
+    if (samples > 0) sample_states = problem.states(summary.unknowns.data(), sample_s);
   }
   add_reported_quantities(result, bits, [&](NumberForm form) {
     nlohmann::ordered_json q;
@@ -58,11 +57,10 @@ nlohmann::ordered_json solve_result_json(const BoundaryProblem<T>& problem, cons
       unknowns[summary.unknown_names[i]] = encode_number(summary.unknowns[i], form, "unknowns." + summary.unknown_names[i]);
     q["unknowns"] = unknowns;
     if (usable_point) {
-      const ClosedFormRod<T> rod(placed.parameters);
-      q["integrals"] = {{"F", encode_number(placed.parameters.F, form, "integrals.F")},
-                        {"Mz", encode_number(placed.parameters.Mz, form, "integrals.Mz")},
-                        {"M3", encode_number(placed.parameters.M3, form, "integrals.M3")},
-                        {"H", encode_number(rod.energy(), form, "integrals.H")}};
+      q["integrals"] = {{"F", encode_number(integrals->F, form, "integrals.F")},
+                        {"Mz", encode_number(integrals->Mz, form, "integrals.Mz")},
+                        {"M3", encode_number(integrals->M3, form, "integrals.M3")},
+                        {"H", encode_number(integrals->H, form, "integrals.H")}};
       q["residual_norm"] = encode_number(summary.residual_norm, form, "residual_norm");
       q["cost"] = encode_number(summary.cost, form, "cost");
       q["ends"] = {{"left", end_json(ends->first, form, "ends.left")}, {"right", end_json(ends->second, form, "ends.right")}};
@@ -70,7 +68,7 @@ nlohmann::ordered_json solve_result_json(const BoundaryProblem<T>& problem, cons
         nlohmann::ordered_json s = nlohmann::ordered_json::array(), position = nlohmann::ordered_json::array();
         for (std::size_t i = 0; i < sample_s.size(); ++i) {
           s.push_back(encode_number(sample_s[i], form, "samples.s"));
-          position.push_back(encode_vector(sample_position[i], form, "samples.position"));
+          position.push_back(encode_vector(sample_states[i].R, form, "samples.position"));
         }
         q["samples"] = {{"s", s}, {"position", position}};
       }
