@@ -54,7 +54,7 @@ void shoot_at_length(benchmark::State& state) {
 /// The paper's problem (Sec. 4, Table 1) at L = 10 from the paper's start (M3, P) = (-2, -2).
 ProblemSpec paper_problem_l10() { return paper_example("10", "-2", "-2"); }
 
-SolveOptions solve_options(std::vector<std::string> stages, double tolerance) {
+SolveOptions solve_options(std::vector<Stage> stages, double tolerance) {
   SolveOptions options;
   options.stages = std::move(stages);
   options.tolerance = tolerance;
@@ -98,8 +98,8 @@ void solve_paper_shooting(benchmark::State& state, const SolveOptions& options) 
 /// from the paper's start (computed once, outside the timing).
 void ceres_stage_double(benchmark::State& state) {
   const BoundaryProblem<double> problem(paper_problem_l10());
-  const SolveSummary<double> simplex = solve<double>(problem, problem, problem.start(), solve_options({"simplex"}, 1e-12));
-  const SolveOptions ceres = solve_options({"ceres"}, 1e-12);
+  const SolveSummary<double> simplex = solve<double>(problem, problem, problem.start(), solve_options({Stage::Simplex}, 1e-12));
+  const SolveOptions ceres = solve_options({Stage::Ceres}, 1e-12);
   for (auto _ : state) {
     SolveSummary<double> summary = solve<double>(problem, problem, simplex.unknowns, ceres);
     if (summary.status != SolveStatus::Converged) {
@@ -122,14 +122,14 @@ void register_core_benchmarks() {
 #endif
   // The full pipeline on the paper's problem at L = 10 from the paper's start (-2, -2).
   benchmark::RegisterBenchmark("solve/double", [](benchmark::State& s) {
-    solve_paper<double>(s, 0, solve_options({"simplex", "ceres"}, 1e-12));
+    solve_paper<double>(s, 0, solve_options({Stage::Simplex, Stage::Ceres}, 1e-12));
   })->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("solve/mpfr256", [](benchmark::State& s) {
-    solve_paper<Mpfr>(s, 256, solve_options({"simplex", "ceres", "polish"}, 1e-70));
+    solve_paper<Mpfr>(s, 256, solve_options({Stage::Simplex, Stage::Ceres, Stage::Polish}, 1e-70));
   })->Unit(benchmark::kMicrosecond);
   // The shooting baseline: the same problem, start (-2, -2), stages simplex,ceres and tolerance.
   benchmark::RegisterBenchmark("solve/shooting", [](benchmark::State& s) {
-    solve_paper_shooting(s, solve_options({"simplex", "ceres"}, 1e-12));
+    solve_paper_shooting(s, solve_options({Stage::Simplex, Stage::Ceres}, 1e-12));
   })->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("ceres_stage/double", ceres_stage_double)->Unit(benchmark::kMicrosecond);
 }

@@ -1,6 +1,8 @@
-// Problem descriptions: Decimal from a double, problem kind names.
+// Problem kinds: names, unknowns, Decimal from a double. Everything about a kind comes from its
+// type in problem.hpp, reached through right_end_of_kind.
 #include "kirchhoff/problem.hpp"
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <utility>
@@ -10,14 +12,6 @@
 namespace kirchhoff {
 
 namespace {
-
-/// Every kind with its name in problem files (PROBLEM_FORMAT.md).
-constexpr std::array<std::pair<ProblemKind, const char*>, 4> kKindNames{{
-    {ProblemKind::ClampedLoaded, "clamped-loaded"},
-    {ProblemKind::ClampedPosition, "clamped-position"},
-    {ProblemKind::ClampedPinned, "clamped-pinned"},
-    {ProblemKind::ClampedClamped, "clamped-clamped"},
-}};
 
 /// Shortest decimal text that reads back as exactly `v`.
 std::string shortest_round_trip(double v) {
@@ -30,39 +24,34 @@ std::string shortest_round_trip(double v) {
 
 Decimal::Decimal(double v) : text(shortest_round_trip(v)), value(v) {}
 
+std::array<ProblemKind, kNumProblemKinds> all_problem_kinds() {
+  std::array<ProblemKind, kNumProblemKinds> kinds{};
+  for (std::size_t i = 0; i < kinds.size(); ++i) kinds[i] = static_cast<ProblemKind>(i);
+  return kinds;
+}
+
 const std::vector<std::string>& unknown_names(ProblemKind kind, bool degenerate) {
-  static const std::vector<std::string> loaded{"M3", "P"}, loaded_degenerate{"kappa1", "kappa2"},
-      position{"Mz", "M3", "beta0", "P"},
-      loads{"force_x", "force_y", "force_z", "moment_x", "moment_y", "moment_z"};
-  switch (kind) {
-    case ProblemKind::ClampedLoaded: return degenerate ? loaded_degenerate : loaded;
-    case ProblemKind::ClampedPosition: return position;
-    case ProblemKind::ClampedPinned:
-    case ProblemKind::ClampedClamped: return loads;
-  }
-  return loads;
+  return std::visit([&](const auto& end) -> const std::vector<std::string>& { return end.unknown_names(degenerate); },
+                    right_end_of_kind(kind));
 }
 
 std::vector<std::string> start_names(ProblemKind kind) {
   std::vector<std::string> names = unknown_names(kind);
-  if (kind == ProblemKind::ClampedLoaded) {
-    const std::vector<std::string>& degenerate = unknown_names(kind, true);
-    names.insert(names.end(), degenerate.begin(), degenerate.end());
-  }
+  for (const std::string& name : unknown_names(kind, true))
+    if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
   return names;
 }
 
 std::string to_string(ProblemKind kind) {
-  for (const auto& [k, name] : kKindNames)
-    if (k == kind) return name;
-  return "unknown";
+  return std::visit([](const auto& end) { return std::string(end.name); }, right_end_of_kind(kind));
 }
 
 ProblemKind problem_kind_from_string(const std::string& name) {
-  for (const auto& [k, known] : kKindNames)
-    if (name == known) return k;
   std::string list;
-  for (const auto& [k, known] : kKindNames) list += (list.empty() ? "" : ", ") + std::string(known);
+  for (ProblemKind kind : all_problem_kinds()) {
+    if (name == to_string(kind)) return kind;
+    list += (list.empty() ? "" : ", ") + to_string(kind);
+  }
   throw InvalidInput("kind", "unknown kind '" + name + "' (expected one of " + list + ")");
 }
 

@@ -11,6 +11,7 @@
 #include <boost/multiprecision/eigen.hpp>
 #include <ceres/ceres.h>
 
+#include <array>
 #include <cstdio>
 #include <functional>
 #include <new>
@@ -29,22 +30,62 @@ std::string to_string(SolveStatus status) {
   return "failed";
 }
 
-void SolveOptions::validate() const {
-  if (stages.empty()) throw InvalidInput("solver.stages", "must name at least one stage");
-  for (const std::string& s : stages)
-    if (s != "simplex" && s != "ceres" && s != "polish")
-      throw InvalidInput("solver.stages", "unknown stage '" + s + "' (simplex, ceres, polish)");
-  if (!(tolerance > 0) || !std::isfinite(tolerance)) throw InvalidInput("solver.tolerance", "must be finite and > 0");
-  if (max_evaluations < 1) throw InvalidInput("solver.max_evaluations", "must be >= 1");
+namespace {
+constexpr std::array<std::pair<Stage, const char*>, 3> kStageNames{
+    {{Stage::Simplex, "simplex"}, {Stage::Ceres, "ceres"}, {Stage::Polish, "polish"}}};
+}  // namespace
+
+std::string to_string(Stage stage) {
+  for (const auto& [s, name] : kStageNames)
+    if (s == stage) return name;
+  return "unknown";
 }
 
-SolveOptions SolveOptions::from_spec(const SolverSpec& spec) {
-  SolveOptions o;
-  o.stages = spec.stages;
-  o.tolerance = spec.tolerance;
-  o.max_evaluations = spec.max_evaluations;
-  o.validate();
-  return o;
+Stage stage_from_string(const std::string& name, const std::string& field) {
+  for (const auto& [s, known] : kStageNames)
+    if (name == known) return s;
+  throw InvalidInput(field, "unknown stage '" + name + "' (expected simplex, ceres or polish)");
+}
+
+std::string to_string(Termination termination) {
+  switch (termination) {
+    case Termination::Converged: return "converged";
+    case Termination::MaxEvaluations: return "maximum-evaluations";
+    case Termination::Stalled: return "stalled";
+    case Termination::NotEvaluable: return "not-evaluable";
+    case Termination::Diverged: return "diverged";
+  }
+  return "unknown";
+}
+
+void SolveOptions::validate() const {
+  const auto require = [](bool ok, const std::string& field, const char* what) {
+    if (!ok) throw InvalidInput("solver." + field, what);
+  };
+  const auto non_negative = [&](double x, const std::string& field) {
+    require(std::isfinite(x) && x >= 0, field, "must be finite and >= 0");
+  };
+  const auto positive = [&](double x, const std::string& field) {
+    require(std::isfinite(x) && x > 0, field, "must be finite and > 0");
+  };
+  require(!stages.empty(), "stages", "must name at least one stage");
+  for (std::size_t i = 0; i < stages.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      require(stages[i] != stages[j], "stages[" + std::to_string(i) + "]", "stage given twice");
+  positive(tolerance, "tolerance");
+  require(max_evaluations >= 1, "max_evaluations", "must be >= 1");
+  non_negative(simplex.step_fraction, "simplex.step_fraction");
+  positive(simplex.min_step, "simplex.min_step");
+  non_negative(simplex.size_tolerance, "simplex.size_tolerance");
+  non_negative(ceres.function_tolerance, "ceres.function_tolerance");
+  non_negative(ceres.gradient_tolerance, "ceres.gradient_tolerance");
+  non_negative(ceres.parameter_tolerance, "ceres.parameter_tolerance");
+  require(polish.max_iterations >= 1, "polish.max_iterations", "must be >= 1");
+  require(polish.max_halvings >= 0, "polish.max_halvings", "must be >= 0");
+  non_negative(polish.step_floor_ulps, "polish.step_floor_ulps");
+  positive(divergence_bound, "divergence_bound");
+  require(std::isfinite(rank_threshold) && rank_threshold > 0 && rank_threshold < 1, "rank_threshold",
+          "must be in (0, 1)");
 }
 
 template <class T>
@@ -74,13 +115,29 @@ T cost_or_infinity(const BoundaryProblem<T>& problem, const std::vector<T>& x) {
   return detail::half_squared_norm(r);
 }
 
-/// Initial simplex steps: a tenth of each unknown, at least 0.05 (scaled units).
+/// Initial simplex steps: max(min_step, step_fraction |x_j|) (scaled units).
 template <class T>
-std::vector<T> simplex_steps(const std::vector<T>& x) {
+std::vector<T> simplex_steps(const std::vector<T>& x, const SimplexOptions& o) {
   using std::abs;
   std::vector<T> step(x.size());
-  for (std::size_t i = 0; i < x.size(); ++i) step[i] = std::max<T>(T(0.05), abs(x[i]) / 10);
+  for (std::size_t i = 0; i < x.size(); ++i) step[i] = std::max<T>(T(o.min_step), abs(x[i]) * T(o.step_fraction));
   return step;
+}
+
+/// True when some unknown is not finite or beyond the divergence bound.
+template <class T>
+bool diverged(const std::vector<T>& x, double bound) {
+  for (const T& v : x)
+    if (!(std::abs(to_double(v)) <= bound)) return true;
+  return false;
+}
+
+/// The termination of a stage or solve from where it stopped (the one classification).
+Termination classify(bool evaluable, bool out_of_bounds, double cost, double target_cost, bool budget_spent) {
+  if (out_of_bounds) return Termination::Diverged;
+  if (!evaluable) return Termination::NotEvaluable;
+  if (cost <= target_cost) return Termination::Converged;
+  return budget_spent ? Termination::MaxEvaluations : Termination::Stalled;
 }
 
 // --- simplex in double: GSL nmsimplex2 ---
@@ -102,14 +159,15 @@ double gsl_cost(const gsl_vector* v, void* params) {
 }
 
 std::vector<double> simplex_gsl(const CostFunction& cost, const std::vector<double>& x0, double target_cost,
-                                double size_tolerance, int max_evaluations, StageSummary& stage) {
+                                double size_tolerance, int max_evaluations, const SimplexOptions& options,
+                                StageSummary& stage) {
   const std::size_t n = x0.size();
   gsl_set_error_handler_off();  // GSL reports through status codes; it must never abort the process
   GslCostContext ctx{&cost};
   gsl_multimin_function fn{&gsl_cost, n, &ctx};
   std::unique_ptr<gsl_vector, decltype(&gsl_vector_free)> x(gsl_vector_alloc(n), &gsl_vector_free);
   std::unique_ptr<gsl_vector, decltype(&gsl_vector_free)> step(gsl_vector_alloc(n), &gsl_vector_free);
-  const std::vector<double> steps = simplex_steps(x0);
+  const std::vector<double> steps = simplex_steps(x0, options);
   for (std::size_t i = 0; i < n; ++i) {
     gsl_vector_set(x.get(), i, x0[i]);
     gsl_vector_set(step.get(), i, steps[i]);
@@ -145,15 +203,11 @@ struct CeresResidual {
   const BoundaryProblem<double>* problem;
   template <class J>
   bool operator()(const J* x, J* r) const {
-    try {
-      problem->residual<J>(x, r);
-    } catch (const std::bad_alloc&) {
-      throw;  // out of memory is not an infeasible iterate
-    } catch (const std::exception&) {
-      return false;
-    }
-    for (int i = 0; i < kResiduals; ++i)
-      if (!is_finite(r[i])) return false;
+    // residual() may write as many entries as any kind has (the kind is a run-time value there):
+    // a buffer of that size keeps the compiler's bounds analysis of r exact.
+    std::array<J, kMaxResiduals> buffer;
+    if (!detail::evaluates([&](J* out) { problem->residual<J>(x, out); }, buffer.data(), kResiduals)) return false;
+    std::copy(buffer.begin(), buffer.begin() + kResiduals, r);
     return true;
   }
 };
@@ -165,7 +219,7 @@ ceres::CostFunction* make_cost_function(const BoundaryProblem<double>& problem) 
 }
 
 /// Levenberg-Marquardt on one residual block (the cost function is taken over by Ceres).
-std::vector<double> ceres_minimise(ceres::CostFunction* cost, std::vector<double> x, int max_evaluations,
+std::vector<double> ceres_minimise(ceres::CostFunction* cost, std::vector<double> x, const SolveOptions& options,
                                    StageSummary& stage) {
   ceres::Problem cp;
   cp.AddResidualBlock(cost, nullptr, x.data());
@@ -173,30 +227,32 @@ std::vector<double> ceres_minimise(ceres::CostFunction* cost, std::vector<double
   o.minimizer_type = ceres::TRUST_REGION;
   o.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
   o.linear_solver_type = ceres::DENSE_QR;
-  o.max_num_iterations = std::max(1, max_evaluations / 2);
-  o.function_tolerance = 1e-30;
-  o.gradient_tolerance = 1e-30;
-  o.parameter_tolerance = 1e-17;
+  o.max_num_iterations = std::max(1, options.max_evaluations / 2);
+  o.function_tolerance = options.ceres.function_tolerance;
+  o.gradient_tolerance = options.ceres.gradient_tolerance;
+  o.parameter_tolerance = options.ceres.parameter_tolerance;
   o.logging_type = ceres::SILENT;
   o.minimizer_progress_to_stdout = false;
   o.num_threads = 1;
   ceres::Solver::Summary summary;
   ceres::Solve(o, &cp, &summary);
   stage.evaluations = summary.num_residual_evaluations + summary.num_jacobian_evaluations;
+  if (!summary.iterations.empty()) stage.gradient_norm = summary.iterations.back().gradient_norm;
+  if (summary.termination_type == ceres::NO_CONVERGENCE) stage.termination = Termination::MaxEvaluations;
   stage.message = summary.message;
   return x;
 }
 
 std::vector<double> ceres_refine(const BoundaryProblem<double>& problem, std::vector<double> x,
-                                 int max_evaluations, StageSummary& stage) {
-  ceres::CostFunction* cost = nullptr;
-  switch (problem.kind()) {
-    case ProblemKind::ClampedLoaded: cost = make_cost_function<3, 2>(problem); break;
-    case ProblemKind::ClampedPosition: cost = make_cost_function<3, 4>(problem); break;
-    case ProblemKind::ClampedPinned: cost = make_cost_function<6, 6>(problem); break;
-    case ProblemKind::ClampedClamped: cost = make_cost_function<9, 6>(problem); break;
-  }
-  return ceres_minimise(cost, std::move(x), max_evaluations, stage);
+                                 const SolveOptions& options, StageSummary& stage) {
+  // The kind's sizes, known at compile time from its type (Ceres' AutoDiff needs them there).
+  ceres::CostFunction* cost = std::visit(
+      [&](const auto& end) {
+        using End = std::decay_t<decltype(end)>;
+        return make_cost_function<End::num_residuals, End::num_unknowns>(problem);
+      },
+      problem.problem().right);
+  return ceres_minimise(cost, std::move(x), options, stage);
 }
 
 // --- Newton polish at the working precision ---
@@ -235,10 +291,22 @@ T norm(const std::vector<T>& r) {
   return sqrt(2 * detail::half_squared_norm(r));
 }
 
+/// |J^T r|, the gradient of the cost |r|^2/2.
 template <class T>
-std::vector<T> newton_polish(const BoundaryProblem<T>& problem, std::vector<T> x, int max_evaluations,
+double gradient_norm(const MatrixT<T>& J, const std::vector<T>& r) {
+  VectorT<T> rv(r.size());
+  for (std::size_t i = 0; i < r.size(); ++i) rv[i] = r[i];
+  const VectorT<T> g = J.transpose() * rv;
+  double sum = 0;
+  for (int i = 0; i < g.size(); ++i) sum += to_double(g[i]) * to_double(g[i]);
+  return std::sqrt(sum);
+}
+
+template <class T>
+std::vector<T> newton_polish(const BoundaryProblem<T>& problem, std::vector<T> x, const SolveOptions& options,
                              StageSummary& stage) {
   using std::abs;
+  const PolishOptions& o = options.polish;
   std::vector<T> r;
   int evals = 1;
   if (!detail::try_residual(problem, x, r)) {
@@ -248,7 +316,7 @@ std::vector<T> newton_polish(const BoundaryProblem<T>& problem, std::vector<T> x
   }
   T current = norm(r);
   stage.message = "residual stopped decreasing";
-  for (int iteration = 0; iteration < 40 && evals < max_evaluations; ++iteration) {
+  for (int iteration = 0; iteration < o.max_iterations && evals < options.max_evaluations; ++iteration) {
     if (current == 0) {
       stage.message = "residual exactly zero";
       break;
@@ -258,6 +326,7 @@ std::vector<T> newton_polish(const BoundaryProblem<T>& problem, std::vector<T> x
       stage.message = "Jacobian not evaluable";
       break;
     }
+    stage.gradient_norm = gradient_norm(J, r);
     VectorT<T> rv(r.size());
     for (std::size_t i = 0; i < r.size(); ++i) rv[i] = r[i];
     // Minimum-norm Gauss-Newton step: Newton for square systems, the nearest member of the
@@ -267,14 +336,15 @@ std::vector<T> newton_polish(const BoundaryProblem<T>& problem, std::vector<T> x
     // halvings below would only spend evaluations.
     bool below_precision = true;
     for (std::size_t j = 0; j < x.size(); ++j)
-      if (abs(dx[j]) > 4 * ScalarTraits<T>::epsilon() * std::max<T>(T(1), T(abs(x[j])))) below_precision = false;
+      if (abs(dx[j]) > T(o.step_floor_ulps) * ScalarTraits<T>::epsilon() * std::max<T>(T(1), T(abs(x[j]))))
+        below_precision = false;
     if (below_precision) {
       stage.message = "step below the working precision";
       break;
     }
     bool improved = false;
     T t(1);
-    for (int halving = 0; halving < 12; ++halving, t /= 2) {
+    for (int halving = 0; halving <= o.max_halvings; ++halving, t /= 2) {
       std::vector<T> trial = x;
       for (std::size_t j = 0; j < x.size(); ++j) trial[j] -= t * dx[j];
       std::vector<T> rt;
@@ -291,7 +361,7 @@ std::vector<T> newton_polish(const BoundaryProblem<T>& problem, std::vector<T> x
     }
     if (!improved) break;
   }
-  if (evals >= max_evaluations) stage.message = "maximum evaluations";
+  if (evals >= options.max_evaluations) stage.message = "maximum evaluations";
   stage.evaluations = evals;
   return x;
 }
@@ -310,46 +380,95 @@ std::vector<double> to_doubles(const std::vector<T>& x) {
   return out;
 }
 
-/// Numerical rank of the Jacobian (singular values above 1e-8 of the largest; the Jacobian
-/// itself is accurate to about eps^(2/3) of T, far below that threshold).
+/// Numerical rank of J: singular values above `threshold` of the largest (J itself is accurate to
+/// about eps^(2/3) of T, far below the default 1e-8).
 template <class T>
-int numerical_rank(const BoundaryProblem<T>& problem, const std::vector<T>& x) {
-  MatrixT<T> J;
-  int evals = 0;
-  if (!jacobian(problem, x, J, evals)) return -1;
+int numerical_rank(const MatrixT<T>& J, double threshold) {
   Eigen::MatrixXd Jd(J.rows(), J.cols());
   for (int i = 0; i < J.rows(); ++i)
     for (int j = 0; j < J.cols(); ++j) Jd(i, j) = to_double(J(i, j));
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(Jd);
-  const Eigen::VectorXd sv = svd.singularValues();
+  const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(Jd).singularValues();
   int rank = 0;
   for (int i = 0; i < sv.size(); ++i)
-    if (sv[i] > 1e-8 * sv[0]) ++rank;
+    if (sv[i] > threshold * sv[0]) ++rank;
   return rank;
 }
 
-/// Status, cost and rank of a finished solve; `converged` only for |r| <= tolerance.
-template <class T>
-void finish_summary(SolveSummary<T>& out, bool evaluable, const std::vector<T>& r, int rank, int unknowns,
-                    const SolveOptions& options) {
-  if (!evaluable) {
-    out.status = SolveStatus::Failed;
-    out.message = "the residual cannot be evaluated at the result";
-    out.cost = out.residual_norm = T(std::numeric_limits<double>::infinity());
-    return;
-  }
-  out.residuals = r;
-  out.cost = detail::half_squared_norm(r);
-  out.residual_norm = norm(r);
-  out.jacobian_rank = rank;
-  out.family_dimension = rank < 0 ? 0 : unknowns - rank;
-  if (out.residual_norm <= T(options.tolerance)) {
-    out.status = SolveStatus::Converged;
-    out.message = "residual norm within the tolerance";
+/// Status, termination, cost, gradient and rank of a finished solve (the one place that decides
+/// them); Converged only for |r| <= tolerance. `jacobian_at`: J at the result into its arguments,
+/// false where it cannot be evaluated (nullptr: not available, e.g. shooting).
+template <class T, class JacobianAt>
+void finish_summary(SolveSummary<T>& out, bool evaluable, const std::vector<T>& r, int unknowns,
+                    const SolveOptions& options, JacobianAt&& jacobian_at) {
+  const bool out_of_bounds = diverged(out.unknowns, options.divergence_bound);
+  if (evaluable) {
+    out.residuals = r;
+    out.cost = detail::half_squared_norm(r);
+    out.residual_norm = norm(r);
   } else {
-    out.status = SolveStatus::NotConverged;
-    out.message = "residual norm above the tolerance";
+    out.cost = out.residual_norm = T(std::numeric_limits<double>::infinity());
   }
+  const bool converged = evaluable && !out_of_bounds && out.residual_norm <= T(options.tolerance);
+  const bool budget_spent = !out.stages.empty() && out.stages.back().termination == Termination::MaxEvaluations;
+  out.termination = converged ? Termination::Converged
+                              : classify(evaluable, out_of_bounds, to_double(out.cost), -1.0, budget_spent);
+  if (evaluable && (options.compute_rank || !converged)) {
+    MatrixT<T> J;
+    if (jacobian_at(J)) {
+      out.gradient_norm = gradient_norm(J, r);
+      if (options.compute_rank) {
+        out.jacobian_rank = numerical_rank(J, options.rank_threshold);
+        out.family_dimension = unknowns - out.jacobian_rank;
+      }
+    }
+  }
+  char detail[160];
+  switch (out.termination) {
+    case Termination::Converged:
+      out.status = SolveStatus::Converged;
+      out.message = "residual norm within the tolerance";
+      return;
+    case Termination::NotEvaluable:
+      out.status = SolveStatus::Failed;
+      out.message = "the residual cannot be evaluated at the result";
+      return;
+    case Termination::Diverged:
+      out.status = SolveStatus::NotConverged;
+      std::snprintf(detail, sizeof detail, "diverged: an unknown left |x| <= %.3g or the cost is not finite",
+                    options.divergence_bound);
+      break;
+    case Termination::MaxEvaluations:
+      out.status = SolveStatus::NotConverged;
+      std::snprintf(detail, sizeof detail, "maximum evaluations reached with |r| = %.3e above the tolerance",
+                    to_double(out.residual_norm));
+      break;
+    case Termination::Stalled:
+      out.status = SolveStatus::NotConverged;
+      std::snprintf(detail, sizeof detail,
+                    "stalled: |r| = %.3e above the tolerance stopped falling (gradient norm %.3e: a local minimum "
+                    "of |r| if small, else the rounding floor)",
+                    to_double(out.residual_norm), out.gradient_norm);
+      break;
+  }
+  out.message = detail;
+}
+
+/// Runs `body(stage)` as stage `which` from x with cost function `cost`: timing, costs, termination.
+template <class T, class Cost, class Body>
+StageSummary run_stage(Stage which, std::vector<T>& x, const Cost& cost, const SolveOptions& options, Body&& body) {
+  StageSummary stage;
+  stage.stage = which;
+  stage.initial_cost = to_double(cost(x));
+  stage.termination = Termination::Stalled;  // a body sets MaxEvaluations when its own budget ran out
+  const auto ts = Clock::now();
+  x = body(stage);
+  stage.seconds = seconds_since(ts);
+  stage.final_cost = to_double(cost(x));
+  const bool budget_spent =
+      stage.evaluations >= options.max_evaluations || stage.termination == Termination::MaxEvaluations;
+  stage.termination = classify(std::isfinite(stage.final_cost), diverged(x, options.divergence_bound),
+                               stage.final_cost, options.tolerance * options.tolerance / 2, budget_spent);
+  return stage;
 }
 
 // --- the shooting baseline: rk8pd from the left end, the same unknowns and residual ---
@@ -359,18 +478,13 @@ struct ShootingResidual {
   Rk8pdOptions ivp;
   bool evaluate(const std::vector<double>& x, std::vector<double>& r) const {
     r.assign(problem->num_residuals(), 0.0);
-    try {
-      const auto end = integrate_rk8pd(problem->initial_state(x), problem->force(x), problem->twist_ratio(),
-                                       {problem->length()}, ivp);
-      problem->end_residual<double>(end.back(), r.data());
-    } catch (const std::bad_alloc&) {
-      throw;  // out of memory is not an infeasible iterate
-    } catch (const std::exception&) {
-      return false;
-    }
-    for (double ri : r)
-      if (!std::isfinite(ri)) return false;
-    return true;
+    return detail::evaluates(
+        [&](double* out) {
+          const auto end = integrate_rk8pd(problem->initial_state(x), problem->force(x), problem->twist_ratio(),
+                                           {problem->length()}, ivp);
+          problem->end_residual<double>(end.back(), out);
+        },
+        r.data(), problem->num_residuals());
   }
   bool operator()(double const* const* parameters, double* residuals) const {
     std::vector<double> r;
@@ -399,29 +513,24 @@ SolveSummary<double> solve_by_shooting(const BoundaryProblem<double>& problem, c
   std::vector<double> x = start;
   out.initial_cost = cost(x);
   for (std::size_t k = 0; k < options.stages.size(); ++k) {
-    StageSummary stage;
-    stage.name = options.stages[k];
-    stage.initial_cost = cost(x);
-    const auto ts = Clock::now();
-    if (stage.name == "simplex") {
-      const bool last = k + 1 == options.stages.size();
-      x = simplex_gsl(cost, x, options.tolerance * options.tolerance / 2, last ? 0.0 : 1e-6,
-                      options.max_evaluations, stage);
-    } else {  // ceres (polish is the same Levenberg-Marquardt here: double only)
-      auto* f = new ceres::DynamicNumericDiffCostFunction<ShootingResidual, ceres::CENTRAL>(
-          new ShootingResidual(shot));
+    const bool last = k + 1 == options.stages.size();
+    const Stage which = options.stages[k];
+    out.stages.push_back(run_stage(which, x, cost, options, [&](StageSummary& stage) {
+      if (which == Stage::Simplex)
+        return simplex_gsl(cost, x, options.tolerance * options.tolerance / 2,
+                           last ? 0.0 : options.simplex.size_tolerance, options.max_evaluations, options.simplex,
+                           stage);
+      // ceres; polish is the same Levenberg-Marquardt here (double only)
+      auto* f = new ceres::DynamicNumericDiffCostFunction<ShootingResidual, ceres::CENTRAL>(new ShootingResidual(shot));
       f->AddParameterBlock(problem.num_unknowns());
       f->SetNumResiduals(problem.num_residuals());
-      x = ceres_minimise(f, x, options.max_evaluations, stage);
-    }
-    stage.seconds = seconds_since(ts);
-    stage.final_cost = cost(x);
-    out.stages.push_back(stage);
+      return ceres_minimise(f, x, options, stage);
+    }));
   }
   out.unknowns = x;
   std::vector<double> r;
   const bool ok = shot.evaluate(x, r);
-  finish_summary(out, ok, r, -1, problem.num_unknowns(), options);
+  finish_summary(out, ok, r, problem.num_unknowns(), options, [](MatrixT<double>&) { return false; });
   out.seconds = seconds_since(t0);
   return out;
 }
@@ -440,52 +549,52 @@ SolveSummary<T> solve(const BoundaryProblem<T>& problem, const BoundaryProblem<d
   if (static_cast<int>(start.size()) != problem.num_unknowns())
     throw InvalidInput("start", "needs one value per unknown");
   std::vector<T> x = start;
-  out.initial_cost = cost_or_infinity(problem, x);
+  const auto cost = [&](const std::vector<T>& y) { return cost_or_infinity(problem, y); };
+  out.initial_cost = cost(x);
   const T target_cost = T(options.tolerance) * T(options.tolerance) / 2;
 
   for (std::size_t k = 0; k < options.stages.size(); ++k) {
-    const std::string& name = options.stages[k];
     const bool last = k + 1 == options.stages.size();
-    StageSummary stage;
-    stage.name = name;
-    stage.initial_cost = to_double(cost_or_infinity(problem, x));
-    const auto ts = Clock::now();
-    if (name == "simplex") {
-      // Followed by a derivative-based stage, the simplex only has to reach its basin.
-      // Only a final simplex needs the working precision; before ceres or polish it runs in
-      // double (GSL), which is as good for finding the basin and far cheaper than MPFR.
-      const double size_tolerance = last ? 0.0 : 1e-6;
-      const CostFunction cost_double = [&](const std::vector<double>& y) {
-        return cost_or_infinity(problem_double, y);
-      };
-      if constexpr (std::is_same_v<T, double>) {
-        x = simplex_gsl(cost_double, x, target_cost, size_tolerance, options.max_evaluations, stage);
-      } else if (!last) {
-        x = convert<T>(simplex_gsl(cost_double, to_doubles(x), to_double(target_cost), size_tolerance,
-                                   options.max_evaluations, stage));
-      } else {
-        const auto cost = [&](const std::vector<T>& y) { return cost_or_infinity(problem, y); };
-        x = detail::nelder_mead<T>(cost, x, simplex_steps(x), target_cost,
-                                   T(size_tolerance), options.max_evaluations, stage);
+    const Stage which = options.stages[k];
+    out.stages.push_back(run_stage(which, x, cost, options, [&](StageSummary& stage) -> std::vector<T> {
+      switch (which) {
+        case Stage::Simplex: {
+          // Followed by a derivative-based stage, the simplex only has to reach its basin, which it
+          // finds as well in double (GSL) and far cheaper than at MPFR; only a final simplex needs
+          // the working precision.
+          const double size_tolerance = last ? 0.0 : options.simplex.size_tolerance;
+          const CostFunction cost_double = [&](const std::vector<double>& y) {
+            return cost_or_infinity(problem_double, y);
+          };
+          if constexpr (std::is_same_v<T, double>) {
+            return simplex_gsl(cost_double, x, target_cost, size_tolerance, options.max_evaluations, options.simplex,
+                               stage);
+          } else if (!last) {
+            return convert<T>(simplex_gsl(cost_double, to_doubles(x), to_double(target_cost), size_tolerance,
+                                          options.max_evaluations, options.simplex, stage));
+          } else {
+            return detail::nelder_mead<T>(cost, x, simplex_steps(x, options.simplex), target_cost, T(size_tolerance),
+                                          options.max_evaluations, stage);
+          }
+        }
+        case Stage::Ceres:
+          if constexpr (std::is_same_v<T, double>) {
+            return ceres_refine(problem_double, x, options, stage);
+          } else {
+            return convert<T>(ceres_refine(problem_double, to_doubles(x), options, stage));
+          }
+        case Stage::Polish: return newton_polish(problem, x, options, stage);
       }
-    } else if (name == "ceres") {
-      if constexpr (std::is_same_v<T, double>) {
-        x = ceres_refine(problem_double, x, options.max_evaluations, stage);
-      } else {
-        x = convert<T>(ceres_refine(problem_double, to_doubles(x), options.max_evaluations, stage));
-      }
-    } else {
-      x = newton_polish(problem, x, options.max_evaluations, stage);
-    }
-    stage.seconds = seconds_since(ts);
-    stage.final_cost = to_double(cost_or_infinity(problem, x));
-    out.stages.push_back(stage);
+      return x;
+    }));
   }
 
   out.unknowns = x;
   std::vector<T> r;
   const bool ok = detail::try_residual(problem, x, r);
-  finish_summary(out, ok, r, ok ? numerical_rank(problem, x) : -1, problem.num_unknowns(), options);
+  int evaluations = 0;
+  finish_summary(out, ok, r, problem.num_unknowns(), options,
+                 [&](MatrixT<T>& J) { return jacobian(problem, x, J, evaluations); });
   out.seconds = seconds_since(t0);
   return out;
 }

@@ -84,23 +84,23 @@ TEST(ProblemIo, ParsesThePaperProblemKeepingNumberTexts) {
     "left": {"position": [0, 0, 0], "d1": [0, 0, 1], "d2": [1, 0, 0]},
     "right": {"force": [0, 0, -2.0], "moment": [0, 0, 5.0]}, "start": {"M3": -2.0, "P": -2.0}})";
   const ProblemSpec problem = io::parse_problem_text(text);
-  EXPECT_EQ(problem.kind, ProblemKind::ClampedLoaded);
+  EXPECT_EQ(problem.kind(), ProblemKind::ClampedLoaded);
   ASSERT_TRUE(problem.rod.physical());
   EXPECT_EQ(problem.rod.length.text, "10.0");
   EXPECT_EQ(problem.rod.young_modulus->text, "3.89e10");
   EXPECT_EQ(problem.rod.young_modulus->value, 3.89e10);
   EXPECT_EQ(problem.rod.poisson_ratio->text, "0.25");
   EXPECT_EQ(problem.rod.radius->text, "5e-3");
-  EXPECT_EQ(problem.left_d1[2].text, "1");
-  ASSERT_TRUE(problem.right_force.has_value());
-  EXPECT_EQ((*problem.right_force)[2].value, -2.0);
+  EXPECT_EQ(problem.left.d1[2].text, "1");
+  ASSERT_EQ(problem.kind(), ProblemKind::ClampedLoaded);
+  EXPECT_EQ(std::get<LoadedEnd<Decimal>>(problem.right).force[2].value, -2.0);
   EXPECT_EQ(problem.start.at("P").text, "-2.0");
-  EXPECT_EQ(problem.solver.stages, (std::vector<std::string>{"simplex", "ceres"}));  // default
+  EXPECT_EQ(problem.solver.options.stages, (std::vector<Stage>{Stage::Simplex, Stage::Ceres}));  // default
   EXPECT_EQ(problem.solver.precision_bits, 53);
 
   const ProblemSpec full = io::parse_problem_text(kPaperProblem.dump());
-  EXPECT_EQ(full.solver.tolerance, 1e-14);
-  EXPECT_EQ(full.solver.max_evaluations, 5000);
+  EXPECT_EQ(full.solver.options.tolerance, 1e-14);
+  EXPECT_EQ(full.solver.options.max_evaluations, 5000);
 }
 
 TEST(ProblemIo, ParsesOtherKinds) {
@@ -109,8 +109,8 @@ TEST(ProblemIo, ParsesOtherKinds) {
   position["tension"] = "0.5";
   position["start"] = {{"Mz", 1}, {"M3", 0}, {"beta0", 0.5}, {"P", 0}};
   const ProblemSpec problem = io::parse_problem_text(position.dump());
-  EXPECT_EQ(problem.kind, ProblemKind::ClampedPosition);
-  EXPECT_EQ(problem.tension->text, "0.5");
+  ASSERT_EQ(problem.kind(), ProblemKind::ClampedPosition);
+  EXPECT_EQ(std::get<PositionEnd<Decimal>>(problem.right).tension.text, "0.5");
   EXPECT_EQ(problem.start.size(), 4u);
   EXPECT_EQ(problem_field(with(position, "/tension", kRemoved).dump()), "tension");
   EXPECT_EQ(problem_field(with(position, "/start/Q", 1).dump()), "start.Q");
@@ -130,7 +130,7 @@ TEST(ProblemIo, ParsesOtherKinds) {
   const ProblemSpec degenerate = io::parse_problem_text(straight.dump());
   EXPECT_EQ(BoundaryProblem<double>(degenerate).unknown_names()[0], "kappa1");
   EXPECT_EQ(BoundaryProblem<double>(degenerate).start()[1], -0.02);
-  EXPECT_EQ(io::parse_problem_text(clamped.dump()).right_d2->at(2).value, 1.0);
+  EXPECT_EQ(std::get<ClampedEnd<Decimal>>(io::parse_problem_text(clamped.dump()).right).d2.at(2).value, 1.0);
   EXPECT_EQ(problem_field(with(clamped, "/right/d2", {1, 0, 0}).dump()), "right.d2");
 }
 
@@ -207,6 +207,16 @@ TEST(ProblemIo, EveryDefectNamesItsField) {
   EXPECT_EQ(problem_field(with(kPaperProblem, "/solver/stages", json::array()).dump()), "solver.stages");
   EXPECT_EQ(problem_field(with(kPaperProblem, "/solver/stages", "ceres").dump()), "solver.stages");
   EXPECT_EQ(problem_field(with(kPaperProblem, "/solver/threads", 4).dump()), "solver.threads");
+  // The stages' constants: settable, validated by the library, named.
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/solver/polish", {{"max_halvings", -1}}).dump()),
+            "solver.polish.max_halvings");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/solver/simplex", {{"min_step", 0}}).dump()), "solver.simplex.min_step");
+  EXPECT_EQ(problem_field(with(kPaperProblem, "/solver/ceres", {{"tolerance", 1}}).dump()), "solver.ceres.tolerance");
+  const ProblemSpec tuned = io::parse_problem_text(
+      with(kPaperProblem, "/solver/polish", {{"max_iterations", 7}, {"step_floor_ulps", 2.5}}).dump());
+  EXPECT_EQ(tuned.solver.options.polish.max_iterations, 7);
+  EXPECT_EQ(tuned.solver.options.polish.step_floor_ulps, 2.5);
+  EXPECT_EQ(tuned.solver.options.polish.max_halvings, PolishOptions{}.max_halvings);
 
   EXPECT_EQ(closed_form_field(kClosedForm.dump()), "(no error)");
   EXPECT_EQ(closed_form_field(problem), "kind");
@@ -226,11 +236,11 @@ TEST(ProblemIo, EveryDefectNamesItsField) {
 TEST(ProblemIo, PhysicalRodScaling) {
   const ProblemSpec problem = io::parse_problem_text(kPaperProblem.dump());
   const double pi = boost::math::constants::pi<double>();
-  EXPECT_DOUBLE_EQ(io::bending_stiffness<double>(problem.rod), 3.89e10 * pi * std::pow(0.005, 4) / 4);
-  EXPECT_DOUBLE_EQ(io::twist_ratio<double>(problem.rod), 0.8);
+  EXPECT_DOUBLE_EQ(to_rod<double>(problem.rod).bending_stiffness, 3.89e10 * pi * std::pow(0.005, 4) / 4);
+  EXPECT_DOUBLE_EQ(to_rod<double>(problem.rod).twist_ratio, 0.8);
   const ClosedFormSpec scaled = io::parse_closed_form_text(kClosedForm.dump());
-  EXPECT_EQ(io::bending_stiffness<double>(scaled.rod), 1.0);
-  EXPECT_EQ(io::twist_ratio<double>(scaled.rod), 0.8);
+  EXPECT_EQ(to_rod<double>(scaled.rod).bending_stiffness, 1.0);
+  EXPECT_EQ(to_rod<double>(scaled.rod).twist_ratio, 0.8);
 }
 
 TEST(Decimal, EveryDigitReachesMpfr) {
@@ -326,7 +336,7 @@ TEST(SolveJson, FrameOff1e13IsAdjustedAndReported) {
     const ProblemSpec spec = io::parse_problem_text(document.dump());
     const BoundaryProblem<double> problem(spec);
     const SolveSummary<double> summary =
-        solve<double>(problem, problem, problem.start(), SolveOptions::from_spec(spec.solver));
+        solve<double>(problem, problem, problem.start(), spec.solver.options);
     const nlohmann::ordered_json result = io::solve_result_json(problem, summary, 53, 0);
     EXPECT_EQ(result["status"], "converged");
     ASSERT_TRUE(result["warnings"].is_array());
@@ -350,8 +360,8 @@ TEST(SolveJson, DecimalPartRepeatsEndsAndSamples) {
   const ProblemSpec spec = io::parse_problem_text(kPaperProblem.dump());
   const BoundaryProblem<Mpfr> problem(spec);
   const BoundaryProblem<double> problem_double(spec);
-  SolveOptions options = SolveOptions::from_spec(spec.solver);
-  options.stages = {"simplex", "ceres", "polish"};
+  SolveOptions options = spec.solver.options;
+  options.stages = {Stage::Simplex, Stage::Ceres, Stage::Polish};
   options.tolerance = 1e-60;
   const SolveSummary<Mpfr> summary = solve<Mpfr>(problem, problem_double, problem.start(), options);
   ASSERT_EQ(summary.status, SolveStatus::Converged) << summary.BriefReport();
@@ -383,7 +393,7 @@ TEST(SolveJson, StraightRodWithoutLoadIsReported) {
   const ProblemSpec spec = io::parse_problem_text(straight.dump());
   const BoundaryProblem<double> problem(spec);
   SolveOptions options;
-  options.stages = {"polish"};
+  options.stages = {Stage::Polish};
   const SolveSummary<double> summary = solve<double>(problem, problem, problem.start(), options);
   ASSERT_EQ(summary.status, SolveStatus::Converged) << summary.BriefReport();
   const nlohmann::ordered_json result = io::solve_result_json(problem, summary, 53, 3);

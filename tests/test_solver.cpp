@@ -23,7 +23,7 @@ ProblemSpec paper_problem(double length, double M3, double P) {
   return spec;
 }
 
-SolveOptions options(std::vector<std::string> stages, double tolerance) {
+SolveOptions options(std::vector<Stage> stages, double tolerance) {
   SolveOptions o;
   o.stages = std::move(stages);
   o.tolerance = tolerance;
@@ -49,12 +49,12 @@ class PaperColumn : public ::testing::TestWithParam<TableColumn> {};
 TEST_P(PaperColumn, SolvesInDoubleAnd256BitsAndShootingAgrees) {
   const TableColumn c = GetParam();
   const ProblemSpec spec = paper_problem(c.length, c.M3, c.P);
-  const SolveSummary<double> d = solve<double>(spec, options({"simplex", "ceres"}, 1e-12));
+  const SolveSummary<double> d = solve<double>(spec, options({Stage::Simplex, Stage::Ceres}, 1e-12));
   ASSERT_EQ(d.status, SolveStatus::Converged) << d.BriefReport();
   EXPECT_LE(d.residual_norm, 1e-12);
 
   MpfrPrecisionGuard guard(256);
-  const SolveSummary<Mpfr> m = solve<Mpfr>(spec, options({"simplex", "ceres", "polish"}, 1e-70));
+  const SolveSummary<Mpfr> m = solve<Mpfr>(spec, options({Stage::Simplex, Stage::Ceres, Stage::Polish}, 1e-70));
   ASSERT_EQ(m.status, SolveStatus::Converged) << m.BriefReport();
   EXPECT_LE(m.residual_norm, Mpfr("1e-70"));
   for (int i = 0; i < 2; ++i) EXPECT_NEAR(d.unknowns[i], to_double(m.unknowns[i]), 1e-11);
@@ -62,7 +62,7 @@ TEST_P(PaperColumn, SolvesInDoubleAnd256BitsAndShootingAgrees) {
   const BoundaryProblem<double> problem(spec);
   Rk8pdOptions ivp;
   ivp.rel_tol = 1e-12;
-  const SolveSummary<double> shot = solve_by_shooting(problem, d.unknowns, options({"ceres"}, 1e-12), ivp);
+  const SolveSummary<double> shot = solve_by_shooting(problem, d.unknowns, options({Stage::Ceres}, 1e-12), ivp);
   ASSERT_EQ(shot.status, SolveStatus::Converged) << shot.BriefReport();
   // The README's figure: the shooting baseline agrees to 1e-12 (kirchhoff paper prints ~3e-14).
   for (int i = 0; i < 2; ++i) EXPECT_NEAR(d.unknowns[i], shot.unknowns[i], 1e-12);
@@ -75,8 +75,8 @@ INSTANTIATE_TEST_SUITE_P(Table1, PaperColumn,
 /// L = 10 has several roots: the pipeline from (-2, -2) and the root near the paper's printed
 /// (-0.2583, -0.3740) are distinct, and both are roots in double and at 256 bits.
 TEST(PaperExample, TwoDistinctRootsAtL10) {
-  const SolveSummary<double> a = solve<double>(paper_problem(10, -2, -2), options({"simplex", "ceres"}, 1e-12));
-  const SolveSummary<double> b = solve<double>(paper_problem(10, -0.2583, -0.3740), options({"ceres"}, 1e-12));
+  const SolveSummary<double> a = solve<double>(paper_problem(10, -2, -2), options({Stage::Simplex, Stage::Ceres}, 1e-12));
+  const SolveSummary<double> b = solve<double>(paper_problem(10, -0.2583, -0.3740), options({Stage::Ceres}, 1e-12));
   ASSERT_TRUE(a.IsSolutionUsable()) << a.BriefReport();
   ASSERT_TRUE(b.IsSolutionUsable()) << b.BriefReport();
   EXPECT_GT(std::hypot(a.unknowns[0] - b.unknowns[0], a.unknowns[1] - b.unknowns[1]), 0.1);
@@ -88,7 +88,7 @@ TEST(PaperExample, TwoDistinctRootsAtL10) {
   MpfrPrecisionGuard guard(256);
   for (const auto* root : {&a, &b}) {
     const SolveSummary<Mpfr> m = solve<Mpfr>(paper_problem(10, root->unknowns[0], root->unknowns[1]),
-                                             options({"polish"}, 1e-70));
+                                             options({Stage::Polish}, 1e-70));
     EXPECT_TRUE(m.IsSolutionUsable()) << m.BriefReport();
     EXPECT_NEAR(to_double(m.unknowns[0]), root->unknowns[0], 1e-12);
   }
@@ -96,13 +96,13 @@ TEST(PaperExample, TwoDistinctRootsAtL10) {
 
 /// The generic Nelder-Mead (the final simplex at another precision) reaches the tolerance.
 TEST(Pipeline, SimplexAloneAtLongDouble) {
-  const SolveSummary<long double> s = solve<long double>(paper_problem(20, -0.26, 0.375), options({"simplex"}, 1e-10));
+  const SolveSummary<long double> s = solve<long double>(paper_problem(20, -0.26, 0.375), options({Stage::Simplex}, 1e-10));
   EXPECT_EQ(s.status, SolveStatus::Converged) << s.BriefReport();
 }
 
 /// Never `converged` above the tolerance: a budget of a few evaluations stops early and says so.
 TEST(Pipeline, NoFalseSuccess) {
-  SolveOptions o = options({"simplex"}, 1e-12);
+  SolveOptions o = options({Stage::Simplex}, 1e-12);
   o.max_evaluations = 5;
   const SolveSummary<double> s = solve<double>(paper_problem(10, -2, -2), o);
   EXPECT_EQ(s.status, SolveStatus::NotConverged);
@@ -121,15 +121,12 @@ Decimal3 dec3(const Vec3<double>& v) { return {v[0], v[1], v[2]}; }
 /// clamped-pinned problems built from its right end must give back that left-end force and moment.
 struct ForwardRod {
   std::vector<double> unknowns;  // force (3), moment (3) at the left end, global
-  EndState<double> right;
+  RodSample<double> right;
 };
 
 ForwardRod forward(const ProblemSpec& base, const std::vector<double>& x) {
   ProblemSpec spec = base;
-  spec.kind = ProblemKind::ClampedClamped;
-  spec.right_position = Decimal3{0.0, 0.0, 0.0};
-  spec.right_d1 = Decimal3{1.0, 0.0, 0.0};
-  spec.right_d2 = Decimal3{0.0, 1.0, 0.0};
+  spec.right = ClampedEnd<Decimal>{{0.0, 0.0, 0.0}, {1.0, 0.0, 0.0}, {0.0, 1.0, 0.0}};
   const BoundaryProblem<double> p(spec);
   return {x, p.ends(x).second};
 }
@@ -141,9 +138,7 @@ ProblemSpec clamped_clamped_problem(const ProblemSpec& base, const std::vector<d
                                     const std::vector<double>& start) {
   const ForwardRod rod = forward(base, truth);
   ProblemSpec spec = base;
-  spec.right_position = dec3(rod.right.position);
-  spec.right_d1 = dec3(rod.right.d1);
-  spec.right_d2 = dec3(rod.right.d2);
+  spec.right = ClampedEnd<Decimal>{dec3(rod.right.position), dec3(rod.right.d1), dec3(rod.right.d2)};
   for (int i = 0; i < 6; ++i) spec.start[kForceMomentNames[i]] = Decimal(start[i]);
   return spec;
 }
@@ -161,7 +156,9 @@ ProblemSpec generated_clamped_clamped(const ProblemSpec& base) {
 
 TEST(ClampedClamped, RecoversTheLeftEndOfAGeneratedRod) {
   const ProblemSpec spec = generated_clamped_clamped(scaled_problem(ProblemKind::ClampedClamped, 3.0));
-  const SolveSummary<double> s = solve<double>(spec, options({"ceres", "polish"}, 1e-12));
+  SolveOptions o = options({Stage::Ceres, Stage::Polish}, 1e-12);
+  o.compute_rank = true;
+  const SolveSummary<double> s = solve<double>(spec, o);
   ASSERT_TRUE(s.IsSolutionUsable()) << s.BriefReport();
   for (int i = 0; i < 6; ++i) EXPECT_NEAR(s.unknowns[i], kGeneratedTruth[i], 1e-9) << kForceMomentNames[i];
   EXPECT_EQ(s.jacobian_rank, 6);
@@ -174,19 +171,19 @@ TEST(ClampedPinned, RecoversTheLeftEndOfAGeneratedRod) {
   // to get a rod whose right-end moment vanishes, then ask the solver for it from the right end.
   std::vector<double> x{force[0], force[1], force[2], 0.0, 0.0, 0.0};
   ProblemSpec probe = spec;
-  probe.right_position = Decimal3{0.0, 0.0, 0.0};
+  test::right<PinnedEnd>(probe).position = Decimal3{0.0, 0.0, 0.0};
   for (int it = 0; it < 200; ++it) {
-    const EndState<double> right = BoundaryProblem<double>(probe).ends(x).second;
+    const RodSample<double> right = BoundaryProblem<double>(probe).ends(x).second;
     for (int i = 0; i < 3; ++i) x[3 + i] -= 0.5 * right.moment[i];
   }
-  const EndState<double> right = BoundaryProblem<double>(probe).ends(x).second;
+  const RodSample<double> right = BoundaryProblem<double>(probe).ends(x).second;
   ASSERT_LT(right.moment.norm(), 1e-10) << "forward rod with a free right end not found";
-  spec.right_position = dec3(right.position);
+  test::right<PinnedEnd>(spec).position = dec3(right.position);
   // start near the truth (the default start lies in another basin for this rod)
   for (int i = 0; i < 6; ++i) spec.start[kForceMomentNames[i]] = Decimal(x[i] * 1.05 + 0.01);
-  const SolveSummary<double> s = solve<double>(spec, options({"ceres", "polish"}, 1e-12));
+  const SolveSummary<double> s = solve<double>(spec, options({Stage::Ceres, Stage::Polish}, 1e-12));
   ASSERT_TRUE(s.IsSolutionUsable()) << s.BriefReport();
-  const EndState<double> got = BoundaryProblem<double>(spec).ends(s.unknowns).second;
+  const RodSample<double> got = BoundaryProblem<double>(spec).ends(s.unknowns).second;
   EXPECT_LT((got.position - right.position).norm(), 1e-11);
   EXPECT_LT(got.moment.norm(), 1e-11);
 }
@@ -196,10 +193,9 @@ TEST(ClampedPinned, RecoversTheLeftEndOfAGeneratedRod) {
 TEST(ClampedLoaded, StraightRodUnderAxialTensionIsExact) {
   // d3L parallel to the force: the degenerate frame, unknowns kappa1, kappa2 = 0 exactly.
   ProblemSpec spec = scaled_problem(ProblemKind::ClampedLoaded, 2.0);
-  spec.right_force = Decimal3{0.0, 0.0, 0.7};
-  spec.right_moment = Decimal3{0.0, 0.0, 0.0};
+  spec.right = LoadedEnd<Decimal>{{0.0, 0.0, 0.7}, {0.0, 0.0, 0.0}};
   spec.start = {{"kappa1", Decimal(0.05)}, {"kappa2", Decimal(-0.03)}};
-  const SolveSummary<double> s = solve<double>(spec, options({"ceres", "polish"}, 1e-12));
+  const SolveSummary<double> s = solve<double>(spec, options({Stage::Ceres, Stage::Polish}, 1e-12));
   ASSERT_TRUE(s.IsSolutionUsable()) << s.BriefReport();
   EXPECT_EQ(s.unknown_names[0], "kappa1");
   const auto [left, right] = BoundaryProblem<double>(spec).ends(s.unknowns);
@@ -211,12 +207,10 @@ TEST(ClampedClamped, HalfCircleUnderEndMoment) {
   // Bending about d2 = e_y with curvature k: d3 turns in the x-z plane, R(s) = (1 - cos ks, 0, sin ks)/k.
   const double k = 1.0, L = M_PI;  // half circle
   ProblemSpec spec = scaled_problem(ProblemKind::ClampedClamped, L);
-  spec.right_position = Decimal3{2.0 / k, 0.0, 0.0};
-  spec.right_d1 = Decimal3{-1.0, 0.0, 0.0};
-  spec.right_d2 = Decimal3{0.0, 1.0, 0.0};
+  spec.right = ClampedEnd<Decimal>{{2.0 / k, 0.0, 0.0}, {-1.0, 0.0, 0.0}, {0.0, 1.0, 0.0}};
   spec.start = {{"force_x", Decimal(0.01)}, {"force_y", Decimal(0.0)}, {"force_z", Decimal(0.01)},
                 {"moment_x", Decimal(0.0)}, {"moment_y", Decimal(0.9)}, {"moment_z", Decimal(0.0)}};
-  const SolveSummary<double> s = solve<double>(spec, options({"ceres", "polish"}, 1e-12));
+  const SolveSummary<double> s = solve<double>(spec, options({Stage::Ceres, Stage::Polish}, 1e-12));
   ASSERT_TRUE(s.IsSolutionUsable()) << s.BriefReport();
   const std::vector<double> expect{0, 0, 0, 0, k, 0};
   for (int i = 0; i < 6; ++i) EXPECT_NEAR(s.unknowns[i], expect[i], 1e-9) << i;
@@ -228,7 +222,7 @@ TEST(ClampedClamped, HelixUnderPureMoment) {
   const std::vector<double> truth{0, 0, 0, 0.0, 0.6, 0.8};
   const ProblemSpec spec = clamped_clamped_problem(scaled_problem(ProblemKind::ClampedClamped, 6.0), truth,
                                                    {0.01, -0.01, 0.01, 0.02, 0.65, 0.75});
-  const SolveSummary<double> s = solve<double>(spec, options({"ceres", "polish"}, 1e-10));
+  const SolveSummary<double> s = solve<double>(spec, options({Stage::Ceres, Stage::Polish}, 1e-10));
   ASSERT_TRUE(s.IsSolutionUsable()) << s.BriefReport();
   for (int i = 0; i < 6; ++i) EXPECT_NEAR(s.unknowns[i], truth[i], 1e-8) << kForceMomentNames[i];
 }
@@ -236,18 +230,19 @@ TEST(ClampedClamped, HelixUnderPureMoment) {
 TEST(ClampedPosition, ReportsTheOneDimensionalFamily) {
   // A rod generated from known unknowns (Mz, M3, beta0, P); solved back from its right end.
   ProblemSpec spec = scaled_problem(ProblemKind::ClampedPosition, 2.0);
-  spec.tension = Decimal(0.5);
-  spec.right_position = Decimal3{0.0, 0.3, 1.8};  // only fixes the plane of Y
+  spec.right = PositionEnd<Decimal>{{0.0, 0.3, 1.8}, 0.5};  // the position only fixes the plane of Y
   const std::vector<double> truth{0.1, 0.2, 0.4, 0.3};
   const Vec3<double> target = BoundaryProblem<double>(spec).ends(truth).second.position;
-  spec.right_position = dec3(target);
+  test::right<PositionEnd>(spec).position = dec3(target);
   const char* names[] = {"Mz", "M3", "beta0", "P"};
   for (int i = 0; i < 4; ++i) spec.start[names[i]] = Decimal(truth[i] * 1.1 + 0.02);
-  const SolveSummary<double> s = solve<double>(spec, options({"ceres", "polish"}, 1e-12));
+  SolveOptions o = options({Stage::Ceres, Stage::Polish}, 1e-12);
+  o.compute_rank = true;
+  const SolveSummary<double> s = solve<double>(spec, o);
   ASSERT_TRUE(s.IsSolutionUsable()) << s.BriefReport();
   EXPECT_EQ(s.jacobian_rank, 3);
   EXPECT_EQ(s.family_dimension, 1);
-  const EndState<double> right = BoundaryProblem<double>(spec).ends(s.unknowns).second;
+  const RodSample<double> right = BoundaryProblem<double>(spec).ends(s.unknowns).second;
   EXPECT_LT((right.position - target).norm(), 1e-12);
 }
 
@@ -256,9 +251,13 @@ TEST(ClampedPosition, ReportsTheOneDimensionalFamily) {
 TEST(Unreachable, EndFartherThanLength) {
   for (ProblemKind kind : {ProblemKind::ClampedPinned, ProblemKind::ClampedPosition}) {
     ProblemSpec spec = scaled_problem(kind, 1.0);
-    spec.right_position = Decimal3{0.0, 0.3, 1.5};
-    spec.tension = Decimal(0.5);
-    const SolveSummary<double> s = solve<double>(spec, options({"simplex", "ceres"}, 1e-10));
+    std::visit(
+        [](auto& end) {
+          if constexpr (requires { end.tension; }) end.tension = 0.5;
+          if constexpr (requires { end.position; }) end.position = Decimal3{0.0, 0.3, 1.5};
+        },
+        spec.right);
+    const SolveSummary<double> s = solve<double>(spec, options({Stage::Simplex, Stage::Ceres}, 1e-10));
     EXPECT_NE(s.status, SolveStatus::Converged) << s.BriefReport();
     EXPECT_GT(s.residual_norm, 0.4);
   }
@@ -277,18 +276,17 @@ std::pair<std::string, std::string> rejection(F&& f) {
 
 TEST(Unreachable, InconsistentFramesAreRejected) {
   ProblemSpec spec = scaled_problem(ProblemKind::ClampedClamped, 1.0);
-  spec.right_position = Decimal3{0.0, 0.0, 1.0};
-  spec.right_d1 = Decimal3{1.0, 0.0, 0.0};
-  spec.right_d2 = Decimal3{1.0, 0.0, 0.0};  // not orthogonal: no rod end can match it
-  EXPECT_EQ(rejection([&] { solve<double>(spec, options({"simplex", "ceres"}, 1e-10)); }).first, "right.d2");
+  // right.d2 not orthogonal to right.d1: no rod end can match it
+  spec.right = ClampedEnd<Decimal>{{0.0, 0.0, 1.0}, {1.0, 0.0, 0.0}, {1.0, 0.0, 0.0}};
+  EXPECT_EQ(rejection([&] { solve<double>(spec, options({Stage::Simplex, Stage::Ceres}, 1e-10)); }).first, "right.d2");
 }
 
 // --- frames (frame.hpp): the 1e-12 check in the library, the nearest rotation at any precision ---
 
 /// The frame (1/3, 2/3, 2/3), (2/3, 1/3, -2/3) rounded to double: orthonormal only to ~1e-17.
 ProblemSpec rounded_left_frame(ProblemSpec spec) {
-  spec.left_d1 = {1.0 / 3, 2.0 / 3, 2.0 / 3};
-  spec.left_d2 = {2.0 / 3, 1.0 / 3, -2.0 / 3};
+  spec.left.d1 = {1.0 / 3, 2.0 / 3, 2.0 / 3};
+  spec.left.d2 = {2.0 / 3, 1.0 / 3, -2.0 / 3};
   return spec;
 }
 
@@ -312,7 +310,7 @@ TEST(Frames, FramesFromDoublesSolveToTheWorkingPrecision) {
     if (bits == 113) adjustment_at_113 = problem.frame_adjustment();
     EXPECT_NEAR(problem.frame_adjustment(), adjustment_at_113, 1e-30) << bits;
     const SolveSummary<Mpfr> s =
-        solve<Mpfr>(problem, problem_double, problem.start(), options({"ceres", "polish"}, tolerance));
+        solve<Mpfr>(problem, problem_double, problem.start(), options({Stage::Ceres, Stage::Polish}, tolerance));
     EXPECT_EQ(s.status, SolveStatus::Converged) << bits << ": " << s.BriefReport();
     EXPECT_LE(s.residual_norm, Mpfr(tolerance)) << bits << ": " << s.BriefReport();
     for (int i = 0; i < 6; ++i)
@@ -346,18 +344,16 @@ TEST(Frames, NearestOrthonormalPairAtEveryPrecision) {
 /// The library refuses a frame off by 1e-11, naming the field, with the reader's message.
 TEST(Frames, TheLibraryRefusesAFrameOffBy1e11) {
   ProblemSpec spec = scaled_problem(ProblemKind::ClampedClamped, 3.0);
-  spec.right_position = Decimal3{0.0, 0.0, 2.0};
-  spec.right_d1 = Decimal3{1.0, 0.0, 0.0};
-  spec.right_d2 = Decimal3{1e-11, 1.0, 0.0};
+  spec.right = ClampedEnd<Decimal>{{0.0, 0.0, 2.0}, {1.0, 0.0, 0.0}, {1e-11, 1.0, 0.0}};
   const auto field_and_message = [](const ProblemSpec& p) { return rejection([&] { BoundaryProblem<double>{p}; }); };
   EXPECT_EQ(field_and_message(spec),
             (std::pair<std::string, std::string>{"right.d2", "right.d2: not orthogonal to right.d1 to within 1e-12 "
                                                              "(dot product 1e-11)"}));
-  spec.right_d2 = Decimal3{1e-13, 1.0, 0.0};  // within 1e-12: accepted, adjusted by 5e-14
+  test::right<ClampedEnd>(spec).d2 = Decimal3{1e-13, 1.0, 0.0};  // within 1e-12: accepted, adjusted by 5e-14
   EXPECT_EQ(field_and_message(spec).first, "(no error)");
   EXPECT_NEAR(BoundaryProblem<long double>(spec).frame_adjustment(), 5e-14, 1e-22);
   ProblemSpec left = spec;
-  left.left_d1 = {1.0 + 1e-11, 0.0, 0.0};
+  left.left.d1 = {1.0 + 1e-11, 0.0, 0.0};
   EXPECT_EQ(field_and_message(left).first, "left.d1");
   MpfrPrecisionGuard guard(256);
   EXPECT_EQ(rejection([&] { BoundaryProblem<Mpfr>{left}; }).first, "left.d1");
@@ -372,13 +368,91 @@ TEST(BadInput, UnknownStartNameAndStageAreNamed) {
   } catch (const InvalidInput& e) {
     EXPECT_EQ(e.field(), "start.Q");
   }
-  SolveOptions o = options({"simplex", "newton"}, 1e-12);
   try {
-    o.validate();
+    stage_from_string("newton");
     FAIL() << "accepted an unknown stage";
   } catch (const InvalidInput& e) {
     EXPECT_EQ(e.field(), "solver.stages");
   }
+  // Every constant of the stages is validated up front, named.
+  const auto invalid_field = [](const SolveOptions& o) {
+    try {
+      o.validate();
+    } catch (const InvalidInput& e) {
+      return e.field();
+    }
+    return std::string("(no error)");
+  };
+  SolveOptions o = options({Stage::Simplex, Stage::Ceres, Stage::Simplex}, 1e-12);
+  EXPECT_EQ(invalid_field(o), "solver.stages[2]");
+  o = options({Stage::Polish}, 1e-12);
+  o.polish.max_halvings = -1;
+  EXPECT_EQ(invalid_field(o), "solver.polish.max_halvings");
+  o = options({Stage::Simplex}, 1e-12);
+  o.simplex.min_step = 0;
+  EXPECT_EQ(invalid_field(o), "solver.simplex.min_step");
+  o = options({Stage::Ceres}, 1e-12);
+  o.ceres.parameter_tolerance = std::nan("");
+  EXPECT_EQ(invalid_field(o), "solver.ceres.parameter_tolerance");
+  o = options({Stage::Ceres}, 1e-12);
+  o.rank_threshold = 1;
+  EXPECT_EQ(invalid_field(o), "solver.rank_threshold");
+}
+
+/// Terminations a basin map can classify: converged; the budget spent; stalled above the
+/// tolerance with the gradient norm; not evaluable; diverged. Never Converged above the tolerance.
+TEST(Terminations, EachReasonIsReported) {
+  const ProblemSpec spec = paper_problem(10, -2, -2);
+  SolveSummary<double> s = solve<double>(spec, options({Stage::Simplex, Stage::Ceres}, 1e-12));
+  EXPECT_EQ(s.termination, Termination::Converged);
+  EXPECT_EQ(s.stages.back().termination, Termination::Converged);
+  EXPECT_TRUE(std::isnan(s.gradient_norm));  // not computed for a converged solve without the rank
+
+  SolveOptions few = options({Stage::Simplex}, 1e-12);
+  few.max_evaluations = 10;
+  s = solve<double>(spec, few);
+  EXPECT_EQ(s.status, SolveStatus::NotConverged);
+  EXPECT_EQ(s.termination, Termination::MaxEvaluations);
+  EXPECT_EQ(s.stages[0].termination, Termination::MaxEvaluations);
+  EXPECT_GT(s.gradient_norm, 0);
+
+  // An unreachable end (farther than L from the clamp) at a fixed tension: Levenberg-Marquardt
+  // stops where |r| no longer falls (there at beta0 ~ 0, where the placement's alpha0 jumps, so
+  // the central-difference gradient there is not small).
+  ProblemSpec far = test::scaled_problem(ProblemKind::ClampedPosition, 1.0);
+  far.right = PositionEnd<Decimal>{{0.0, 0.3, 1.5}, 0.5};
+  s = solve<double>(far, options({Stage::Ceres}, 1e-10));
+  EXPECT_EQ(s.status, SolveStatus::NotConverged);
+  EXPECT_EQ(s.termination, Termination::Stalled) << s.message;
+  EXPECT_GT(s.residual_norm, 0.4);
+  // The same end for clamped-pinned, whose tension is free: |r| keeps falling towards its
+  // infimum as the tension grows, so the budget runs out first.
+  ProblemSpec pinned = test::scaled_problem(ProblemKind::ClampedPinned, 1.0);
+  test::right<PinnedEnd>(pinned).position = Decimal3{0.0, 0.3, 1.5};
+  s = solve<double>(pinned, options({Stage::Ceres}, 1e-10));
+  EXPECT_EQ(s.status, SolveStatus::NotConverged);
+  EXPECT_EQ(s.termination, Termination::MaxEvaluations) << s.message;
+
+  // A tolerance below what double can reach: stalled at the rounding floor, not converged.
+  s = solve<double>(spec, options({Stage::Simplex, Stage::Ceres, Stage::Polish}, 1e-300));
+  EXPECT_EQ(s.status, SolveStatus::NotConverged);
+  EXPECT_EQ(s.termination, Termination::Stalled);
+  EXPECT_LT(s.residual_norm, 1e-13);
+  EXPECT_LT(s.gradient_norm, 1e-12) << s.message;  // the rounding floor: |J^T r| ~ |J| eps
+
+  // A divergence bound below the root's size: diverged.
+  SolveOptions bounded = options({Stage::Simplex, Stage::Ceres}, 1e-12);
+  bounded.divergence_bound = 0.1;
+  s = solve<double>(spec, bounded);
+  EXPECT_EQ(s.termination, Termination::Diverged);
+  EXPECT_EQ(s.status, SolveStatus::NotConverged);
+
+  // The rank only where it is asked for.
+  SolveOptions ranked = options({Stage::Simplex, Stage::Ceres}, 1e-12);
+  ranked.compute_rank = true;
+  s = solve<double>(spec, ranked);
+  EXPECT_EQ(s.jacobian_rank, 2);
+  EXPECT_EQ(solve<double>(spec, options({Stage::Simplex, Stage::Ceres}, 1e-12)).jacobian_rank, -1);
 }
 
 }  // namespace

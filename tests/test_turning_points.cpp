@@ -266,13 +266,10 @@ PinnedCase pinned_case(std::mt19937& g, int bits) {
   const auto text = [](const Mpfr& x) { return Decimal(to_decimal_string(x), to_double(x)); };
   const auto text3 = [&](const Vec3<Mpfr>& v) { return Decimal3{text(v[0]), text(v[1]), text(v[2])}; };
   PinnedCase c;
-  c.spec.kind = ProblemKind::ClampedPinned;
   c.spec.rod.length = text(Mpfr(L));  // the double's exact value (its shortest text is another number)
   c.spec.rod.twist_ratio = text(Mpfr(b));
-  c.spec.left_position = text3(clamp.R);
-  c.spec.left_d1 = text3(clamp.d1);
-  c.spec.left_d2 = text3(clamp.d2);
-  c.spec.right_position = text3(pin.R);
+  c.spec.left = {text3(clamp.R), text3(clamp.d1), text3(clamp.d2)};
+  c.spec.right = PinnedEnd<Decimal>{text3(pin.R)};
   const Vec3<Mpfr> force(Mpfr(0), Mpfr(0), Mpfr(F));
   for (int i = 0; i < 3; ++i) c.truth.push_back(to_decimal_string(force[i]));
   for (int i = 0; i < 3; ++i) c.truth.push_back(to_decimal_string(clamp.M[i]));
@@ -292,7 +289,7 @@ void expect_pinned_problems_solve(int bits, int problems, const std::string& tol
     const PinnedCase c = pinned_case(g, bits);
     MpfrPrecisionGuard guard(bits);
     SolveOptions o;
-    o.stages = {"ceres", "polish"};
+    o.stages = {Stage::Ceres, Stage::Polish};
     o.tolerance = std::stod(tolerance);
     const SolveSummary<Mpfr> s = solve<Mpfr>(c.spec, o);
     EXPECT_EQ(s.status, SolveStatus::Converged) << bits << " bits, problem " << i << ": " << s.BriefReport();

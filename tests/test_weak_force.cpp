@@ -33,16 +33,12 @@ Decimal3 decimal3(const Vec3<Mpfr>& v) {
 /// moment m (a helix about m; an arc when m is normal to d3), generated at 512 bits.
 ProblemSpec pure_moment_problem(double length, const Vec3<double>& m) {
   ProblemSpec spec = scaled_problem(ProblemKind::ClampedClamped, length);
-  spec.right_position = Decimal3{0.0, 0.0, 0.0};  // placeholders until the end is known
-  spec.right_d1 = spec.left_d1;
-  spec.right_d2 = spec.left_d2;
+  spec.right = ClampedEnd<Decimal>{{0.0, 0.0, 0.0}, spec.left.d1, spec.left.d2};  // until the end is known
   MpfrPrecisionGuard guard(512);
   const BoundaryProblem<Mpfr> generator(spec);
   const std::vector<Mpfr> truth{Mpfr(0), Mpfr(0), Mpfr(0), Mpfr(m[0]), Mpfr(m[1]), Mpfr(m[2])};
   const RodIvpState<Mpfr> end = generator.end_state<Mpfr>(truth.data());
-  spec.right_position = decimal3(end.R);
-  spec.right_d1 = decimal3(end.d1);
-  spec.right_d2 = decimal3(end.d2);
+  spec.right = ClampedEnd<Decimal>{decimal3(end.R), decimal3(end.d1), decimal3(end.d2)};
   return spec;
 }
 
@@ -85,7 +81,7 @@ struct PureMomentCase {
   /// The straight clamped-pinned rod is one of a family (any axial force keeps it straight):
   /// Levenberg-Marquardt drifts along it to the buckling load, so it is polished alone (minimum-
   /// norm Newton steps stay next to the start).
-  std::vector<std::string> stages{"ceres", "polish"};
+  std::vector<Stage> stages{Stage::Ceres, Stage::Polish};
 };
 
 void PrintTo(const PureMomentCase& c, std::ostream* out) { *out << c.name; }
@@ -99,10 +95,10 @@ class PureMoment : public ::testing::TestWithParam<PureMomentCase> {
       spec = pure_moment_problem(c.length, c.moment);
     } else {  // clamped-pinned: M(L) = 0 with force 0 leaves only the straight rod
       spec = scaled_problem(ProblemKind::ClampedPinned, c.length);
-      spec.right_position = Decimal3{0.0, 0.0, c.length};
+      spec.right = PinnedEnd<Decimal>{{0.0, 0.0, c.length}};
     }
     for (int i = 0; i < 6; ++i) spec.start[test::kForceMomentNames[i]] = Decimal(start[i]);
-    spec.solver.stages = c.stages;
+    spec.solver.options.stages = c.stages;
     return spec;
   }
   std::vector<double> truth() const {
@@ -122,7 +118,7 @@ class PureMoment : public ::testing::TestWithParam<PureMomentCase> {
 template <class T>
 SolveSummary<T> solve_from(const ProblemSpec& spec, double tolerance) {
   SolveOptions o;
-  o.stages = spec.solver.stages;
+  o.stages = spec.solver.options.stages;
   o.tolerance = tolerance;
   return solve<T>(spec, o);
 }
@@ -159,7 +155,7 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(PureMomentCase{"half_circle", ProblemKind::ClampedClamped, M_PI, Vec3<double>(0, 1, 0)},
                       PureMomentCase{"helix", ProblemKind::ClampedClamped, 6.0, Vec3<double>(0, 0.6, 0.8)},
                       PureMomentCase{"twisted_arc", ProblemKind::ClampedClamped, 2.0, Vec3<double>(0.3, -0.5, 0.2)},
-                      PureMomentCase{"straight_pinned", ProblemKind::ClampedPinned, 3.0, Vec3<double>(0, 0, 0), {"polish"}}),
+                      PureMomentCase{"straight_pinned", ProblemKind::ClampedPinned, 3.0, Vec3<double>(0, 0, 0), {Stage::Polish}}),
     [](const ::testing::TestParamInfo<PureMomentCase>& info) { return std::string(info.param.name); });
 
 }  // namespace

@@ -1,29 +1,20 @@
 #pragma once
 /// Boundary conditions as residual vectors over named unknowns (paper Sec. 3), one interface for
-/// every kind of PROBLEM_FORMAT.md. A BoundaryProblem<D> holds the data in the working scalar D
-/// (scaled units: forces and moments divided by EI); residual<S>() evaluates in S = D or in
-/// ceres::Jet<D, N> for exact derivatives.
+/// every kind of problem.hpp. A BoundaryProblem<D> is built from a typed Problem<D> (or a
+/// ProblemSpec, converted by to_problem), validates it naming the field, and holds the data in the
+/// working scalar D (scaled units: forces and moments divided by EI); residual<S>() evaluates in
+/// S = D or in ceres::Jet<D, N> for exact derivatives. Each kind's start, placement and residual
+/// is one model class below (detail::LoadedModel, ...), selected by the problem's right end.
 ///
-/// Kinds, unknowns and residuals (all scaled units):
-///  clamped-loaded (Sec. 3.1): Z along the right-end force (along the right-end moment when the
-///    force is zero), Y = Z x d3L, X = Y x Z; alpha0 = 0, gamma0 the angle from Y x d3L to d1L.
-///    Unknowns M3, P = beta'(0). Residual kappa(L) - kappa_bar(L) (eqn 18); cost f1 = |r|^2 / 2.
-///    Degenerate variant, d3L parallel to Z: M3 = +-Mz is known, and the unknowns are the initial
-///    bending curvatures kappa1, kappa2 (body frame at s = 0).
-///  clamped-position (Sec. 3.2): tension F given; unknowns Mz, M3, beta0, P. Y is fixed as the
-///    normal of the plane of d3L and the chord R_R - R_L (d2L when they are parallel); Z is d3L
-///    turned by -beta0 about Y. Residual R(L) - R_R (eqn 21); three equations in four unknowns.
-///  clamped-pinned: unknowns the internal force and moment at the left end in the global frame,
-///    force_x, force_y, force_z, moment_x, moment_y, moment_z. Residual R(L) - R_R and M(L) (the
-///    moment vanishes at the pin): six equations in six unknowns.
-///  clamped-clamped: the same unknowns; residual R(L) - R_R, d1(L) - d1_R, d2(L) - d2_R (nine
-///    consistent equations, rank six).
 /// The frames (left, and right for clamped-clamped) are checked (1e-12) and replaced by the
 /// nearest orthonormal pairs at the precision of D (frame.hpp), so that a rotation can match them.
 
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <tuple>
+#include <type_traits>
+#include <variant>
 #include <vector>
 
 #include "kirchhoff/closed_form.hpp"
@@ -44,49 +35,406 @@ struct PlacedRod {
   RodParameters<S> parameters;
 };
 
-/// The state of one end in the global frame: position, frame, internal force and moment.
+/// The solved rod at one arc length, in the global frame and the units of the problem: the
+/// state a user of the library, the result files and the pictures read (the integrators' scaled
+/// RodIvpState stays inside the library).
 template <class T>
-struct EndState {
-  Vec3<T> position, d1, d2, force, moment;
+struct RodSample {
+  T s{0};                        ///< arc length from the left end
+  Vec3<T> position, d1, d2, d3;  ///< centreline and directors (d3 the tangent)
+  Vec3<T> kappa;                 ///< body-frame curvatures kappa1, kappa2 and twist kappa3, 1/length
+  Vec3<T> force, moment;         ///< internal force and moment (force constant along the rod)
 };
+
+namespace detail {
+
+template <class S, class D>
+S cast(const D& d) {
+  return S(d);
+}
+template <class S, class D>
+Vec3<S> cast(const Vec3<D>& v) {
+  return Vec3<S>(S(v[0]), S(v[1]), S(v[2]));
+}
+
+/// What every kind's model shares: the rod and its left clamp at the working precision (the frame
+/// orthonormal, d3 = d1 x d2), scaled units.
+template <class D>
+struct RodAtClamp {
+  D length, twist_ratio;
+  Vec3<D> position, d1, d2, d3;
+};
+
+/// The frame of a clamp, checked (check_frame, fields `where`.d1, `where`.d2), then made orthonormal
+/// at the precision of T; `adjustment` becomes the larger of itself and this frame's adjustment.
+template <class T>
+OrthonormalPair<T> clamp_frame(const Vec3<T>& d1, const Vec3<T>& d2, const std::string& where, double& adjustment) {
+  check_frame(d1, d2, where + ".d1", where + ".d2");
+  OrthonormalPair<T> pair = nearest_orthonormal(d1, d2);
+  adjustment = std::max(adjustment, pair.adjustment);
+  return pair;
+}
+
+/// The left-end frame and Euler data for a known Z: Y = Z x d3L, alpha0 = 0, gamma0 from d1L.
+template <class S, class D>
+void place_with_axis(const RodAtClamp<D>& rod, const Vec3<S>& Z, PlacedRod<S>& placed) {
+  using std::atan2;
+  using std::sqrt;
+  const Vec3<S> d3 = cast<S>(rod.d3), d1 = cast<S>(rod.d1);
+  const Vec3<S> y = Z.cross(d3);
+  const Vec3<S> Y = y / sqrt(y.squaredNorm());
+  placed.axes.col(0) = Y.cross(Z);
+  placed.axes.col(1) = Y;
+  placed.axes.col(2) = Z;
+  placed.parameters.z0 = Z.dot(d3);
+  placed.parameters.alpha0 = S(0);
+  placed.parameters.gamma0 = atan2(d1.dot(Y), d1.dot(Y.cross(d3)));
+}
+
+// Each kind's model: `End` (its type in problem.hpp), unknowns_are_left_loads, unknown_names(),
+// default_start(rod), place<S>(rod, x) (the axes and F, Mz, M3, P, z0, alpha0, gamma0;
+// BoundaryProblem::place adds the origin and b) and end_residual<S>(rod, end state, r).
+
+/// clamped-loaded (Sec. 3.1): Z along the right-end force (along the right-end moment when the
+/// force is zero), Y = Z x d3L, X = Y x Z; alpha0 = 0, gamma0 the angle from Y x d3L to d1L.
+/// Unknowns M3, P = beta'(0); residual kappa(L) - kappa_bar(L) (eqn 18). Degenerate variant, d3L
+/// parallel to Z: M3 = +-Mz is known, and the unknowns are the initial bending curvatures.
+template <class D>
+class LoadedModel {
+ public:
+  using End = LoadedEnd<D>;
+  static constexpr bool unknowns_are_left_loads = false;
+
+  LoadedModel(const RodAtClamp<D>& rod, const End& end, const D& EI, double& /*frame_adjustment*/) {
+    using std::sqrt;
+    force_ = end.force / EI;
+    moment_ = end.moment / EI;
+    const D F = sqrt(force_.squaredNorm()), Mn = sqrt(moment_.squaredNorm());
+    const Vec3<D> Z = F > 0 ? Vec3<D>(force_ / F) : (Mn > 0 ? Vec3<D>(moment_ / Mn) : rod.d3);
+    const Vec3<D> y = Z.cross(rod.d3);
+    const D ny = sqrt(y.squaredNorm());
+    degenerate_ = !(ny > 64 * ScalarTraits<D>::epsilon());
+    const Vec3<D> Y = degenerate_ ? Vec3<D>(Z.cross(rod.d1).normalized()) : Vec3<D>(y / ny);
+    axes_.col(0) = Y.cross(Z);
+    axes_.col(1) = Y;
+    axes_.col(2) = Z;
+  }
+  const std::vector<std::string>& unknown_names() const { return End::unknown_names(degenerate_); }
+
+  /// The straight-rod estimate of the left-end moment, M(0) = M_R + L d3L x F.
+  std::vector<D> default_start(const RodAtClamp<D>& rod) const {
+    using std::atan2;
+    using std::cos;
+    using std::sin;
+    const Vec3<D> guess = moment_ + rod.length * rod.d3.cross(force_);
+    const D k1 = guess.dot(rod.d1), k2 = guess.dot(rod.d2);
+    if (degenerate_) return {k1, k2};
+    // P = beta'(0) = kappa1 sin(gamma0) + kappa2 cos(gamma0) (eqn 2 at s = 0, alpha0 = 0).
+    const Vec3<D> Y = axes_.col(1);
+    const D g0 = atan2(rod.d1.dot(Y), rod.d1.dot(Y.cross(rod.d3)));
+    return {guess.dot(rod.d3), k1 * sin(g0) + k2 * cos(g0)};
+  }
+
+  template <class S>
+  PlacedRod<S> place(const RodAtClamp<D>& rod, const S* x) const {
+    using std::atan2;
+    using std::sqrt;
+    PlacedRod<S> placed;
+    RodParameters<S>& p = placed.parameters;
+    const Vec3<S> d1 = cast<S>(rod.d1), d2 = cast<S>(rod.d2), d3 = cast<S>(rod.d3);
+    placed.axes = axes_.template cast<S>();
+    const Vec3<S> Z = placed.axes.col(2);
+    p.F = sqrt(cast<S>(force_).squaredNorm());
+    p.Mz = cast<S>(moment_).dot(Z);
+    if (!degenerate_) {
+      p.z0 = Z.dot(d3);
+      p.alpha0 = S(0);
+      const Vec3<S> Y = placed.axes.col(1);
+      p.gamma0 = atan2(d1.dot(Y), d1.dot(Y.cross(d3)));
+      p.M3 = x[0];
+      p.P = x[1];
+      return placed;
+    }
+    // d3L = +-Z: M3 = +-Mz; the bending kappa1 d1 + kappa2 d2 sets beta'(0) and alpha0 through
+    // d3'(0) = kappa x d3 = kappa2 d1 - kappa1 d2 = +-P (cos alpha0, sin alpha0, 0) in XYZ.
+    const bool top = Z.dot(d3) > 0;
+    p.z0 = top ? S(1) : S(-1);
+    p.M3 = top ? p.Mz : S(-p.Mz);
+    const Vec3<S> bend = placed.axes.transpose() * Vec3<S>(x[1] * d1 - x[0] * d2);
+    p.P = sqrt(bend[0] * bend[0] + bend[1] * bend[1]);
+    p.alpha0 = top ? atan2(bend[1], bend[0]) : atan2(-bend[1], -bend[0]);
+    const Vec3<S> d1_xyz = placed.axes.transpose() * d1;
+    const S psi = atan2(d1_xyz[1], d1_xyz[0]);
+    // z0 = 1: d1 = Rz(alpha0 + gamma0) e1; z0 = -1: d1 = -Rz(alpha0 - gamma0) e1.
+    p.gamma0 = top ? S(psi - p.alpha0) : S(p.alpha0 - psi - ScalarTraits<S>::pi());
+    return placed;
+  }
+
+  /// kappa(L) - kappa_bar(L): kappa_i = M . d_i, kappa_3 = M . d3 / b, kappa_bar from M_R.
+  template <class S>
+  void end_residual(const RodAtClamp<D>& rod, const RodIvpState<S>& end, S* r) const {
+    const Vec3<S> dM = end.M - cast<S>(moment_);
+    r[0] = dM.dot(end.d1);
+    r[1] = dM.dot(end.d2);
+    r[2] = dM.dot(end.d3) / cast<S>(rod.twist_ratio);
+  }
+
+ private:
+  Vec3<D> force_, moment_;  // scaled
+  Mat3<D> axes_;            // the fixed X, Y, Z
+  bool degenerate_ = false;
+};
+
+/// clamped-position (Sec. 3.2): tension F given; unknowns Mz, M3, beta0, P. Y is fixed as the
+/// normal of the plane of d3L and the chord R_R - R_L (d2L when they are parallel); Z is d3L
+/// turned by -beta0 about Y. Residual R(L) - R_R (eqn 21): three equations in four unknowns.
+template <class D>
+class PositionModel {
+ public:
+  using End = PositionEnd<D>;
+  static constexpr bool unknowns_are_left_loads = false;
+
+  PositionModel(const RodAtClamp<D>& rod, const End& end, const D& EI, double& /*frame_adjustment*/)
+      : position_(end.position), tension_(end.tension / EI) {
+    using std::sqrt;
+    if (!(end.tension >= 0)) throw InvalidInput("tension", "must be >= 0");
+    const Vec3<D> chord = position_ - rod.position;
+    const Vec3<D> n = rod.d3.cross(chord);
+    const D nn = sqrt(n.squaredNorm());
+    axis_y_ = (nn > 1e-8 * sqrt(chord.squaredNorm())) ? Vec3<D>(n / nn) : rod.d2;
+  }
+  const std::vector<std::string>& unknown_names() const { return End::unknown_names(); }
+
+  /// beta0 the angle from the chord to d3L, no moment, a small bending rate 1/(10 L).
+  std::vector<D> default_start(const RodAtClamp<D>& rod) const {
+    using std::atan2;
+    using std::sqrt;
+    const Vec3<D> chord = position_ - rod.position;
+    const D beta0 = chord.squaredNorm() > 0 ? D(atan2(D(sqrt(rod.d3.cross(chord).squaredNorm())), rod.d3.dot(chord))) : D(0);
+    return {D(0), D(0), beta0, D(D(1) / (10 * rod.length))};
+  }
+
+  template <class S>
+  PlacedRod<S> place(const RodAtClamp<D>& rod, const S* x) const {
+    using std::atan2;
+    using std::cos;
+    using std::sin;
+    using std::sqrt;
+    PlacedRod<S> placed;
+    RodParameters<S>& p = placed.parameters;
+    const Vec3<S> d1 = cast<S>(rod.d1), d3 = cast<S>(rod.d3);
+    // beta0 wrapped to (-pi, pi]; beta0 < 0 is beta = -beta0 seen from alpha0 = pi.
+    const S pi = ScalarTraits<S>::pi();
+    S beta0 = x[2];
+    const double turns = std::floor(to_double(beta0 / (2 * pi)) + 0.5);
+    beta0 -= 2 * pi * S(turns);
+    const Vec3<S> Y = cast<S>(axis_y_);
+    const Vec3<S> across = Y.cross(d3);
+    const Vec3<S> Z = cos(beta0) * d3 - sin(beta0) * across;
+    placed.axes.col(0) = Y.cross(Z);
+    placed.axes.col(1) = Y;
+    placed.axes.col(2) = Z;
+    p.F = cast<S>(tension_);
+    p.Mz = x[0];
+    p.M3 = x[1];
+    p.P = x[3];
+    p.z0 = cos(beta0);
+    p.alpha0 = beta0 >= 0 ? S(0) : pi;
+    // gamma0: from the frame (alpha0, |beta0|, 0) to d1L about d3L.
+    const S ca = cos(p.alpha0), sa = sin(p.alpha0), cb = p.z0, sb = sqrt((1 - cb) * (1 + cb));
+    const Vec3<S> e1 = placed.axes * Vec3<S>(ca * cb, sa * cb, -sb);
+    const Vec3<S> e2 = placed.axes * Vec3<S>(-sa, ca, S(0));
+    p.gamma0 = atan2(d1.dot(e2), d1.dot(e1));
+    return placed;
+  }
+
+  template <class S>
+  void end_residual(const RodAtClamp<D>& /*rod*/, const RodIvpState<S>& end, S* r) const {
+    const Vec3<S> dR = end.R - cast<S>(position_);
+    for (int i = 0; i < 3; ++i) r[i] = dR[i];
+  }
+
+ private:
+  Vec3<D> position_;
+  D tension_;  // scaled
+  Vec3<D> axis_y_;
+};
+
+/// The kinds whose unknowns are the internal force and moment at the left end (global frame):
+/// Z along the force, without force along the (then constant) moment, else along d3L. Start: a
+/// tension of the order of the bending scale 1/L^2 along the chord, no moment.
+template <class D>
+class LeftLoadsModel {
+ public:
+  static constexpr bool unknowns_are_left_loads = true;
+
+  explicit LeftLoadsModel(const Vec3<D>& right_position) : position_(right_position) {}
+  const std::vector<std::string>& unknown_names() const { return left_load_names(); }
+
+  std::vector<D> default_start(const RodAtClamp<D>& rod) const {
+    using std::sqrt;
+    const Vec3<D> chord = position_ - rod.position;
+    const D cn = sqrt(chord.squaredNorm());
+    const Vec3<D> f = (cn > 0 ? Vec3<D>(chord / cn) : rod.d3) / (rod.length * rod.length);
+    return {f[0], f[1], f[2], D(0), D(0), D(0)};
+  }
+
+  template <class S>
+  PlacedRod<S> place(const RodAtClamp<D>& rod, const S* x) const {
+    using std::cos;
+    using std::sin;
+    using std::sqrt;
+    PlacedRod<S> placed;
+    RodParameters<S>& p = placed.parameters;
+    const Vec3<S> d1 = cast<S>(rod.d1), d2 = cast<S>(rod.d2), d3 = cast<S>(rod.d3);
+    const Vec3<S> force(x[0], x[1], x[2]), moment(x[3], x[4], x[5]);
+    p.F = sqrt(force.squaredNorm());
+    const S Mn = sqrt(moment.squaredNorm());
+    place_with_axis<S>(rod, p.F > 0 ? Vec3<S>(force / p.F) : (Mn > 0 ? Vec3<S>(moment / Mn) : d3), placed);
+    p.Mz = moment.dot(Vec3<S>(placed.axes.col(2)));
+    p.M3 = moment.dot(d3);
+    p.P = moment.dot(d1) * sin(p.gamma0) + moment.dot(d2) * cos(p.gamma0);
+    return placed;
+  }
+
+ protected:
+  template <class S>
+  void position_residual(const RodIvpState<S>& end, S* r) const {
+    const Vec3<S> dR = end.R - cast<S>(position_);
+    for (int i = 0; i < 3; ++i) r[i] = dR[i];
+  }
+
+ private:
+  Vec3<D> position_;
+};
+
+/// clamped-pinned: residual R(L) - R_R and M(L) (the moment vanishes at the pin), 6 x 6.
+template <class D>
+class PinnedModel : public LeftLoadsModel<D> {
+ public:
+  using End = PinnedEnd<D>;
+  PinnedModel(const RodAtClamp<D>& /*rod*/, const End& end, const D& /*EI*/, double& /*frame_adjustment*/)
+      : LeftLoadsModel<D>(end.position) {}
+
+  template <class S>
+  void end_residual(const RodAtClamp<D>& /*rod*/, const RodIvpState<S>& end, S* r) const {
+    this->position_residual(end, r);
+    for (int i = 0; i < 3; ++i) r[3 + i] = end.M[i];
+  }
+};
+
+/// clamped-clamped: residual R(L) - R_R, d1(L) - d1_R, d2(L) - d2_R (nine consistent equations,
+/// rank six). The right frame is checked and made orthonormal like the left one.
+template <class D>
+class ClampedModel : public LeftLoadsModel<D> {
+ public:
+  using End = ClampedEnd<D>;
+  ClampedModel(const RodAtClamp<D>& /*rod*/, const End& end, const D& /*EI*/, double& frame_adjustment)
+      : LeftLoadsModel<D>(end.position) {
+    const OrthonormalPair<D> frame = clamp_frame(end.d1, end.d2, "right", frame_adjustment);
+    d1_ = frame.d1;
+    d2_ = frame.d2;
+  }
+
+  template <class S>
+  void end_residual(const RodAtClamp<D>& /*rod*/, const RodIvpState<S>& end, S* r) const {
+    this->position_residual(end, r);
+    const Vec3<S> e1 = end.d1 - cast<S>(d1_), e2 = end.d2 - cast<S>(d2_);
+    for (int i = 0; i < 3; ++i) {
+      r[3 + i] = e1[i];
+      r[6 + i] = e2[i];
+    }
+  }
+
+ private:
+  Vec3<D> d1_, d2_;
+};
+
+/// The model of each right end, in the order of RightEnd.
+template <class D>
+using KindModel = std::variant<LoadedModel<D>, PositionModel<D>, PinnedModel<D>, ClampedModel<D>>;
+
+/// Throws InvalidInput(path, "must be finite") for the first non-finite component.
+template <class T>
+void require_finite(const T& x, const std::string& path) {
+  if (!is_finite(x)) throw InvalidInput(path, "must be finite");
+}
+template <class T>
+void require_finite(const Vec3<T>& v, const std::string& path) {
+  for (int i = 0; i < 3; ++i) require_finite(v[i], path + "[" + std::to_string(i) + "]");
+}
+
+}  // namespace detail
+
+/// Throws InvalidInput naming "rod.length", "rod.twist_ratio" or "rod.bending_stiffness" unless
+/// each is finite and > 0.
+template <class T>
+void validate_rod(const Rod<T>& rod) {
+  const auto positive = [](const T& x, const char* field) {
+    if (!(is_finite(x) && x > 0)) throw InvalidInput(field, "must be finite and > 0, got " + Decimal(to_double(x)).text);
+  };
+  positive(rod.length, "rod.length");
+  positive(rod.twist_ratio, "rod.twist_ratio");
+  positive(rod.bending_stiffness, "rod.bending_stiffness");
+}
 
 template <class D>
 class BoundaryProblem {
  public:
-  /// From a problem file: converts every number to D and scales forces and moments by 1/EI.
-  /// Throws InvalidInput naming the field for missing or inconsistent data (frames: check_frame).
-  /// The frames are replaced by the nearest orthonormal pairs at the precision of D.
-  explicit BoundaryProblem(const ProblemSpec& spec);
+  /// A problem posed in code. Throws InvalidInput naming the field ("rod.length", "left.d1",
+  /// "right.force[2]", "tension", "start.P") for a number that is not finite, a length, twist
+  /// ratio or EI not > 0, a frame that is not orthonormal to 1e-12 (check_frame), a negative
+  /// tension, or a start naming no unknown. The frames are then replaced by the nearest
+  /// orthonormal pairs at the precision of D (frame_adjustment() says by how much).
+  explicit BoundaryProblem(const Problem<D>& problem);
+  /// A problem from a file: every number converted to D from its decimal text (to_problem).
+  explicit BoundaryProblem(const ProblemSpec& spec) : BoundaryProblem(to_problem<D>(spec)) {}
 
-  ProblemKind kind() const { return kind_; }
-  int num_unknowns() const { return static_cast<int>(names_.size()); }
-  int num_residuals() const;
-  const std::vector<std::string>& unknown_names() const { return names_; }
-  /// The start of the file, else the default: the straight-rod estimate of the left-end moment,
-  /// M(0) = M_R + L d3L x F (clamped-loaded), or a small tension along the chord (the others).
+  /// The problem as posed (units of the problem, frames as given).
+  const Problem<D>& problem() const { return problem_; }
+  ProblemKind kind() const { return problem_.kind(); }
+  int num_unknowns() const { return static_cast<int>(unknown_names().size()); }
+  int num_residuals() const {
+    return std::visit([](const auto& end) { return end.num_residuals; }, problem_.right);
+  }
+  const std::vector<std::string>& unknown_names() const {
+    return std::visit([](const auto& model) -> const std::vector<std::string>& { return model.unknown_names(); },
+                      model_);
+  }
+  /// The problem's start where it names an unknown, else the kind's default (LoadedModel: the
+  /// straight-rod estimate of the left-end moment; the others: a tension 1/L^2 along the chord).
   const std::vector<D>& start() const { return start_; }
-  const D& length() const { return length_; }
-  const D& twist_ratio() const { return twist_ratio_; }
-  /// EI in the units of the file (1 for a scaled rod).
-  const D& bending_stiffness() const { return bending_stiffness_; }
+  const D& length() const { return rod_.length; }
+  const D& twist_ratio() const { return rod_.twist_ratio; }
+  /// EI in the units of the problem (1 for a scaled rod).
+  const D& bending_stiffness() const { return problem_.rod.bending_stiffness; }
   /// Largest component change made to make the given frames orthonormal (nearest_orthonormal).
   double frame_adjustment() const { return frame_adjustment_; }
 
   /// The closed-form rod for the unknowns x.
   template <class S>
-  PlacedRod<S> place(const S* x) const;
+  PlacedRod<S> place(const S* x) const {
+    PlacedRod<S> placed = std::visit([&](const auto& model) { return model.template place<S>(rod_, x); }, model_);
+    placed.origin = detail::cast<S>(rod_.position);
+    placed.parameters.twist_ratio = detail::cast<S>(rod_.twist_ratio);
+    return placed;
+  }
   /// The residual vector (num_residuals() entries) for the unknowns x.
   template <class S>
-  void residual(const S* x, S* r) const;
+  void residual(const S* x, S* r) const {
+    end_residual<S>(end_state<S>(x), r);
+  }
   /// The state at s = L in the global frame (what residual() and ends() use): by the closed form;
   /// for the kinds whose unknowns are the left-end force and moment, in the weak-force regime
   /// (weak_force_regime: |moment| > 10^3 |force| max(1, L), or force = 0) or with the force within
   /// 1e-3 rad of d3L, by the Taylor integration from the left end instead, which is
   /// differentiable through force = 0 and force || d3L, where the closed form's axes are not.
   template <class S>
-  RodIvpState<S> end_state(const S* x) const;
+  RodIvpState<S> end_state(const S* x) const {
+    return states<S>(x, {detail::cast<S>(rod_.length)})[0];
+  }
   /// The states at the arc lengths s (0 <= s[0] <= s[1] <= ... <= L) in the global frame, by the
-  /// same route as end_state (closed form, or one integration with dense output).
+  /// same route as end_state (closed form, or one integration with dense output). Scaled units.
   template <class S>
   std::vector<RodIvpState<S>> states(const S* x, const std::vector<S>& s) const;
   /// The integrals F, Mz, M3 and H (scaled units) of the rod for the unknowns x, from the state at
@@ -99,7 +447,9 @@ class BoundaryProblem {
   /// The residual from the state at s = L in the global frame (shared by the closed form and the
   /// shooting baseline, so that both solve exactly the same equations).
   template <class S>
-  void end_residual(const RodIvpState<S>& end, S* r) const;
+  void end_residual(const RodIvpState<S>& end, S* r) const {
+    std::visit([&](const auto& model) { model.template end_residual<S>(rod_, end, r); }, model_);
+  }
   /// The state at s = 0 in the global frame (R, d_i of the clamp, M(0) from eqn 2 at s = 0),
   /// from which an initial-value integration reproduces the rod: the shooting baseline's start.
   RodIvpState<D> initial_state(const std::vector<D>& x) const;
@@ -108,312 +458,92 @@ class BoundaryProblem {
   /// Half the squared residual norm: the paper's cost f1 or f2.
   D cost(const std::vector<D>& x) const;
 
-  /// Both ends for the unknowns x, in the global frame and the units of the file.
-  std::pair<EndState<D>, EndState<D>> ends(const std::vector<D>& x) const;
+  /// Both ends for the unknowns x (samples at 0 and L; the left end from initial_state, without
+  /// an elliptic function).
+  std::pair<RodSample<D>, RodSample<D>> ends(const std::vector<D>& x) const;
+  /// The rod for the unknowns x at the arc lengths s (0 <= s[0] <= ... <= L), by the route of
+  /// states(): the one routine behind result samples, pictures and scenes.
+  std::vector<RodSample<D>> samples(const std::vector<D>& x, const std::vector<D>& s) const;
+  /// The same at n + 1 equally spaced arc lengths s_i = L i / n (n >= 1).
+  std::vector<RodSample<D>> samples(const std::vector<D>& x, int n) const;
 
  private:
-  /// True for the kinds whose unknowns are the internal force and moment at the left end.
   bool unknowns_are_left_loads() const {
-    return kind_ == ProblemKind::ClampedPinned || kind_ == ProblemKind::ClampedClamped;
+    return std::visit([](const auto& model) { return model.unknowns_are_left_loads; }, model_);
   }
-  template <class S>
-  static S cast(const D& d) {
-    return S(d);
-  }
-  template <class S>
-  static Vec3<S> cast(const Vec3<D>& v) {
-    return Vec3<S>(S(v[0]), S(v[1]), S(v[2]));
-  }
-  /// The left-end frame and Euler data for Z known: Y = Z x d3L, alpha0 = 0, gamma0 from d1L.
-  template <class S>
-  void place_with_axis(const Vec3<S>& Z, PlacedRod<S>& rod) const;
+  static detail::KindModel<D> make_model(const Problem<D>& problem, const detail::RodAtClamp<D>& rod,
+                                         double& frame_adjustment);
 
-  ProblemKind kind_;
-  D length_, twist_ratio_, bending_stiffness_;
-  Vec3<D> left_position_, left_d1_, left_d2_, left_d3_;
-  Vec3<D> right_force_, right_moment_;  // clamped-loaded, scaled
-  Vec3<D> right_position_, right_d1_, right_d2_;
-  double frame_adjustment_ = 0;
-  D tension_{0};
-  // clamped-loaded: the fixed frame; clamped-position: the fixed Y.
-  Mat3<D> loaded_axes_;
-  bool degenerate_ = false;  // clamped-loaded with d3L parallel to Z
-  Vec3<D> position_axis_y_;
-  std::vector<std::string> names_;
+  Problem<D> problem_;
+  double frame_adjustment_ = 0;  // before rod_, whose initialisation sets it
+  detail::RodAtClamp<D> rod_;    // scaled, the frame orthonormal
+  detail::KindModel<D> model_;
   std::vector<D> start_;
 };
 
 // ---------------------------------------------------------------------------------------------
 
-namespace detail {
-
-template <class T>
-Vec3<T> to_vec3(const Decimal3& v) {
-  return Vec3<T>(to_scalar<T>(v[0]), to_scalar<T>(v[1]), to_scalar<T>(v[2]));
+template <class D>
+detail::KindModel<D> BoundaryProblem<D>::make_model(const Problem<D>& problem, const detail::RodAtClamp<D>& rod,
+                                                    double& frame_adjustment) {
+  return std::visit(
+      [&](const auto& end) -> detail::KindModel<D> {
+        using End = std::decay_t<decltype(end)>;
+        using Model = std::variant_alternative_t<static_cast<std::size_t>(End::kind), detail::KindModel<D>>;
+        static_assert(std::is_same_v<typename Model::End, End>, "KindModel and RightEnd list the kinds in one order");
+        return Model(rod, end, problem.rod.bending_stiffness, frame_adjustment);
+      },
+      problem.right);
 }
-
-/// EI = E pi r^4 / 4 (the second moment of area of a circular section; pi r^4 / 2 as printed in
-/// the paper does not reproduce Table 1: f1 at the start is 5.115 with it, 5.091 with pi r^4/4).
-template <class T>
-T bending_stiffness(const RodSpec& rod) {
-  if (!rod.physical()) return T(1);
-  const T r = to_scalar<T>(*rod.radius);
-  return to_scalar<T>(*rod.young_modulus) * ScalarTraits<T>::pi() * r * r * r * r / 4;
-}
-
-template <class T>
-T twist_ratio(const RodSpec& rod) {
-  if (!rod.physical()) return to_scalar<T>(*rod.twist_ratio);
-  return 1 / (1 + to_scalar<T>(*rod.poisson_ratio));
-}
-
-/// The frame of end `where` ("left", "right"): checked, then made orthonormal at the precision of
-/// T; `adjustment` becomes the larger of itself and this frame's adjustment.
-template <class T>
-void set_frame(const Decimal3& d1, const Decimal3& d2, const std::string& where, Vec3<T>& out_d1,
-               Vec3<T>& out_d2, double& adjustment) {
-  const Vec3<T> v1 = to_vec3<T>(d1), v2 = to_vec3<T>(d2);
-  check_frame(v1, v2, where + ".d1", where + ".d2");
-  const OrthonormalPair<T> pair = nearest_orthonormal(v1, v2);
-  out_d1 = pair.d1;
-  out_d2 = pair.d2;
-  adjustment = std::max(adjustment, pair.adjustment);
-}
-
-}  // namespace detail
 
 template <class D>
-BoundaryProblem<D>::BoundaryProblem(const ProblemSpec& spec) : kind_(spec.kind) {
-  using std::atan2;
-  using std::cos;
-  using std::sin;
-  using std::sqrt;
-  length_ = to_scalar<D>(spec.rod.length);
-  twist_ratio_ = detail::twist_ratio<D>(spec.rod);
-  bending_stiffness_ = detail::bending_stiffness<D>(spec.rod);
-  if (!(length_ > 0)) throw InvalidInput("rod.length", "must be > 0");
-  if (!(twist_ratio_ > 0)) throw InvalidInput("rod", "twist ratio b must be > 0");
-  if (!(bending_stiffness_ > 0)) throw InvalidInput("rod", "bending stiffness EI must be > 0");
-  left_position_ = detail::to_vec3<D>(spec.left_position);
-  detail::set_frame(spec.left_d1, spec.left_d2, "left", left_d1_, left_d2_, frame_adjustment_);
-  left_d3_ = left_d1_.cross(left_d2_);
-  const D& EI = bending_stiffness_;
-  const auto need = [](bool ok, const char* field) {
-    if (!ok) throw InvalidInput(field, "is required for this kind");
-  };
-
-  Vec3<D> left_moment_guess = Vec3<D>::Zero();
-  switch (kind_) {
-    case ProblemKind::ClampedLoaded: {
-      need(spec.right_force.has_value(), "right.force");
-      need(spec.right_moment.has_value(), "right.moment");
-      right_force_ = detail::to_vec3<D>(*spec.right_force) / EI;
-      right_moment_ = detail::to_vec3<D>(*spec.right_moment) / EI;
-      const D F = sqrt(right_force_.squaredNorm());
-      const D Mn = sqrt(right_moment_.squaredNorm());
-      Vec3<D> Z = F > 0 ? Vec3<D>(right_force_ / F) : (Mn > 0 ? Vec3<D>(right_moment_ / Mn) : left_d3_);
-      const Vec3<D> y = Z.cross(left_d3_);
-      const D ny = sqrt(y.squaredNorm());
-      degenerate_ = !(ny > 64 * ScalarTraits<D>::epsilon());
-      const Vec3<D> Y = degenerate_ ? Vec3<D>(Z.cross(left_d1_).normalized()) : Vec3<D>(y / ny);
-      loaded_axes_.col(0) = Y.cross(Z);
-      loaded_axes_.col(1) = Y;
-      loaded_axes_.col(2) = Z;
-      left_moment_guess = right_moment_ + length_ * left_d3_.cross(right_force_);
-      const D k1 = left_moment_guess.dot(left_d1_), k2 = left_moment_guess.dot(left_d2_);
-      if (degenerate_) {
-        names_ = kirchhoff::unknown_names(kind_, true);
-        start_ = {k1, k2};
-      } else {
-        // P = beta'(0) = kappa1 sin(gamma0) + kappa2 cos(gamma0) (eqn 2 at s = 0, alpha0 = 0).
-        const D g0 = atan2(left_d1_.dot(Y), left_d1_.dot(Y.cross(left_d3_)));
-        names_ = kirchhoff::unknown_names(kind_);
-        start_ = {left_moment_guess.dot(left_d3_), k1 * sin(g0) + k2 * cos(g0)};
-      }
-      break;
-    }
-    case ProblemKind::ClampedPosition: {
-      need(spec.right_position.has_value(), "right.position");
-      need(spec.tension.has_value(), "tension");
-      right_position_ = detail::to_vec3<D>(*spec.right_position);
-      tension_ = to_scalar<D>(*spec.tension) / EI;
-      if (!(tension_ >= 0)) throw InvalidInput("tension", "must be >= 0");
-      const Vec3<D> chord = right_position_ - left_position_;
-      const Vec3<D> n = left_d3_.cross(chord);
-      const D nn = sqrt(n.squaredNorm());
-      position_axis_y_ = (nn > 1e-8 * sqrt(chord.squaredNorm())) ? Vec3<D>(n / nn) : left_d2_;
-      names_ = kirchhoff::unknown_names(kind_);
-      // beta0: the angle from Z to d3L, Z along the chord; a small bending rate.
-      const D cn = sqrt(chord.squaredNorm());
-      const D beta0 = cn > 0 ? D(atan2(nn, left_d3_.dot(chord))) : D(0);
-      start_ = {D(0), D(0), beta0, D(D(1) / (10 * length_))};
-      break;
-    }
-    case ProblemKind::ClampedPinned:
-    case ProblemKind::ClampedClamped: {
-      need(spec.right_position.has_value(), "right.position");
-      right_position_ = detail::to_vec3<D>(*spec.right_position);
-      if (kind_ == ProblemKind::ClampedClamped) {
-        need(spec.right_d1.has_value(), "right.d1");
-        need(spec.right_d2.has_value(), "right.d2");
-        detail::set_frame(*spec.right_d1, *spec.right_d2, "right", right_d1_, right_d2_, frame_adjustment_);
-      }
-      names_ = kirchhoff::unknown_names(kind_);
-      // A tension of the order of the bending scale 1/L^2 along the chord, no moment.
-      Vec3<D> chord = right_position_ - left_position_;
-      const D cn = sqrt(chord.squaredNorm());
-      const Vec3<D> dir = cn > 0 ? Vec3<D>(chord / cn) : left_d3_;
-      const Vec3<D> f = dir / (length_ * length_);
-      start_ = {f[0], f[1], f[2], D(0), D(0), D(0)};
-      break;
-    }
-  }
-  // A start given in the file replaces the default, unknown by unknown.
-  for (const auto& [name, value] : spec.start) {
-    bool found = false;
-    for (std::size_t i = 0; i < names_.size(); ++i) {
-      if (names_[i] == name) {
-        start_[i] = to_scalar<D>(value);
-        found = true;
-      }
-    }
-    if (!found) throw InvalidInput("start." + name, "is not an unknown of " + to_string(kind_));
+BoundaryProblem<D>::BoundaryProblem(const Problem<D>& problem)
+    : problem_(problem),
+      rod_([&] {
+        const Rod<D>& r = problem.rod;
+        validate_rod(r);
+        detail::require_finite(problem.left.position, "left.position");
+        detail::require_finite(problem.left.d1, "left.d1");
+        detail::require_finite(problem.left.d2, "left.d2");
+        std::visit(
+            [](const auto& end) {
+              std::size_t i = 0;
+              std::apply([&](const auto&... field) { (detail::require_finite(field, end.fields[i++]), ...); }, end.tie());
+            },
+            problem.right);
+        const OrthonormalPair<D> frame =
+            detail::clamp_frame(problem.left.d1, problem.left.d2, "left", frame_adjustment_);
+        return detail::RodAtClamp<D>{r.length, r.twist_ratio, problem.left.position, frame.d1, frame.d2,
+                                     frame.d1.cross(frame.d2)};
+      }()),
+      model_(make_model(problem, rod_, frame_adjustment_)) {
+  start_ = std::visit([&](const auto& model) { return model.default_start(rod_); }, model_);
+  // A start given in the problem replaces the default, unknown by unknown.
+  const std::vector<std::string>& names = unknown_names();
+  for (const auto& [name, value] : problem.start) {
+    const auto it = std::find(names.begin(), names.end(), name);
+    if (it == names.end()) throw InvalidInput("start." + name, "is not an unknown of " + to_string(kind()));
+    start_[static_cast<std::size_t>(it - names.begin())] = value;
   }
   for (std::size_t i = 0; i < start_.size(); ++i)
-    if (!is_finite(start_[i])) throw InvalidInput("start." + names_[i], "must be finite");
-}
-
-template <class D>
-int BoundaryProblem<D>::num_residuals() const {
-  switch (kind_) {
-    case ProblemKind::ClampedLoaded: return 3;
-    case ProblemKind::ClampedPosition: return 3;
-    case ProblemKind::ClampedPinned: return 6;
-    case ProblemKind::ClampedClamped: return 9;
-  }
-  return 0;
-}
-
-template <class D>
-template <class S>
-void BoundaryProblem<D>::place_with_axis(const Vec3<S>& Z, PlacedRod<S>& rod) const {
-  using std::atan2;
-  using std::sqrt;
-  const Vec3<S> d3 = cast<S>(left_d3_), d1 = cast<S>(left_d1_);
-  const Vec3<S> y = Z.cross(d3);
-  const Vec3<S> Y = y / sqrt(y.squaredNorm());
-  rod.axes.col(0) = Y.cross(Z);
-  rod.axes.col(1) = Y;
-  rod.axes.col(2) = Z;
-  rod.parameters.z0 = Z.dot(d3);
-  rod.parameters.alpha0 = S(0);
-  rod.parameters.gamma0 = atan2(d1.dot(Y), d1.dot(Y.cross(d3)));
-}
-
-template <class D>
-template <class S>
-PlacedRod<S> BoundaryProblem<D>::place(const S* x) const {
-  using std::atan2;
-  using std::cos;
-  using std::sin;
-  using std::sqrt;
-  PlacedRod<S> rod;
-  rod.origin = cast<S>(left_position_);
-  RodParameters<S>& p = rod.parameters;
-  p.twist_ratio = cast<S>(twist_ratio_);
-  const Vec3<S> d1 = cast<S>(left_d1_), d2 = cast<S>(left_d2_), d3 = cast<S>(left_d3_);
-  switch (kind_) {
-    case ProblemKind::ClampedLoaded: {
-      rod.axes = loaded_axes_.template cast<S>();
-      const Vec3<S> Z = rod.axes.col(2);
-      p.F = sqrt(cast<S>(right_force_).squaredNorm());
-      p.Mz = cast<S>(right_moment_).dot(Z);
-      if (!degenerate_) {
-        p.z0 = Z.dot(d3);
-        p.alpha0 = S(0);
-        const Vec3<S> Y = rod.axes.col(1);
-        p.gamma0 = atan2(d1.dot(Y), d1.dot(Y.cross(d3)));
-        p.M3 = x[0];
-        p.P = x[1];
-      } else {
-        // d3L = +-Z: M3 = +-Mz; the bending kappa1 d1 + kappa2 d2 sets beta'(0) and alpha0 through
-        // d3'(0) = kappa x d3 = kappa2 d1 - kappa1 d2 = +-P (cos alpha0, sin alpha0, 0) in XYZ.
-        const bool top = Z.dot(d3) > 0;
-        p.z0 = top ? S(1) : S(-1);
-        p.M3 = top ? p.Mz : S(-p.Mz);
-        const Vec3<S> bend = rod.axes.transpose() * Vec3<S>(x[1] * d1 - x[0] * d2);
-        p.P = sqrt(bend[0] * bend[0] + bend[1] * bend[1]);
-        p.alpha0 = top ? atan2(bend[1], bend[0]) : atan2(-bend[1], -bend[0]);
-        const Vec3<S> d1_xyz = rod.axes.transpose() * d1;
-        const S psi = atan2(d1_xyz[1], d1_xyz[0]);
-        // z0 = 1: d1 = Rz(alpha0 + gamma0) e1; z0 = -1: d1 = -Rz(alpha0 - gamma0) e1.
-        p.gamma0 = top ? S(psi - p.alpha0) : S(p.alpha0 - psi - ScalarTraits<S>::pi());
-      }
-      break;
-    }
-    case ProblemKind::ClampedPosition: {
-      // beta0 wrapped to (-pi, pi]; beta0 < 0 is beta = -beta0 seen from alpha0 = pi.
-      const S pi = ScalarTraits<S>::pi();
-      S beta0 = x[2];
-      const double turns = std::floor(to_double(beta0 / (2 * pi)) + 0.5);
-      beta0 -= 2 * pi * S(turns);
-      const Vec3<S> Y = cast<S>(position_axis_y_);
-      const Vec3<S> across = Y.cross(d3);
-      const Vec3<S> Z = cos(beta0) * d3 - sin(beta0) * across;
-      rod.axes.col(0) = Y.cross(Z);
-      rod.axes.col(1) = Y;
-      rod.axes.col(2) = Z;
-      p.F = cast<S>(tension_);
-      p.Mz = x[0];
-      p.M3 = x[1];
-      p.P = x[3];
-      p.z0 = cos(beta0);
-      p.alpha0 = beta0 >= 0 ? S(0) : pi;
-      // gamma0: from the frame (alpha0, |beta0|, 0) to d1L about d3L.
-      const S ca = cos(p.alpha0), sa = sin(p.alpha0), cb = p.z0, sb = sqrt((1 - cb) * (1 + cb));
-      const Vec3<S> e1 = rod.axes * Vec3<S>(ca * cb, sa * cb, -sb);
-      const Vec3<S> e2 = rod.axes * Vec3<S>(-sa, ca, S(0));
-      p.gamma0 = atan2(d1.dot(e2), d1.dot(e1));
-      break;
-    }
-    case ProblemKind::ClampedPinned:
-    case ProblemKind::ClampedClamped: {
-      const Vec3<S> force(x[0], x[1], x[2]), moment(x[3], x[4], x[5]);
-      p.F = sqrt(force.squaredNorm());
-      // Z along the force; without force along the moment (then constant), else along d3L.
-      const S Mn = sqrt(moment.squaredNorm());
-      place_with_axis<S>(p.F > 0 ? Vec3<S>(force / p.F) : (Mn > 0 ? Vec3<S>(moment / Mn) : d3), rod);
-      const Vec3<S> Z = rod.axes.col(2);
-      p.Mz = moment.dot(Z);
-      p.M3 = moment.dot(d3);
-      p.P = moment.dot(d1) * sin(p.gamma0) + moment.dot(d2) * cos(p.gamma0);
-      break;
-    }
-  }
-  return rod;
-}
-
-template <class D>
-template <class S>
-RodIvpState<S> BoundaryProblem<D>::end_state(const S* x) const {
-  return states<S>(x, {cast<S>(length_)})[0];
+    if (!is_finite(start_[i])) throw InvalidInput("start." + names[i], "must be finite");
 }
 
 template <class D>
 template <class S>
 std::vector<RodIvpState<S>> BoundaryProblem<D>::states(const S* x, const std::vector<S>& s) const {
   using std::sqrt;
+  using detail::cast;
   if (unknowns_are_left_loads()) {
     const Vec3<S> force(x[0], x[1], x[2]), moment(x[3], x[4], x[5]);
     // Integrated in the weak-force regime, and where the force lies within 1e-3 rad of d3L: there
     // the closed form's axis Y = Z x d3L / |Z x d3L| (place_with_axis) would lose 3 digits, and
     // along d3L (the straight rod under axial load) it is undefined. The norms only decide the
     // regime (their derivatives at 0 are not used).
-    const S F = sqrt(force.squaredNorm()), across = sqrt(force.cross(cast<S>(left_d3_)).squaredNorm());
-    if (weak_force_regime(F, S(sqrt(moment.squaredNorm())), cast<S>(length_)) || across * 1000 <= F) {
-      const RodIvpState<S> left{cast<S>(left_position_), cast<S>(left_d1_), cast<S>(left_d2_), cast<S>(left_d3_),
-                                moment};
-      TaylorIvp<S> ivp(force, cast<S>(twist_ratio_));
+    const S F = sqrt(force.squaredNorm()), across = sqrt(force.cross(cast<S>(rod_.d3)).squaredNorm());
+    if (weak_force_regime(F, S(sqrt(moment.squaredNorm())), cast<S>(rod_.length)) || across * 1000 <= F) {
+      const RodIvpState<S> left{cast<S>(rod_.position), cast<S>(rod_.d1), cast<S>(rod_.d2), cast<S>(rod_.d3), moment};
+      TaylorIvp<S> ivp(force, cast<S>(rod_.twist_ratio));
       return ivp.integrate(left, s);
     }
   }
@@ -435,46 +565,8 @@ typename BoundaryProblem<D>::Integrals BoundaryProblem<D>::integrals(const std::
   const Vec3<D> f = force(x);
   const D F = sqrt(f.squaredNorm()), Mn = sqrt(left.M.squaredNorm());
   // Z as the closed form takes it: along the force, without one along the (then constant) moment.
-  const Vec3<D> Z = F > 0 ? Vec3<D>(f / F) : (Mn > 0 ? Vec3<D>(left.M / Mn) : left_d3_);
-  return {F, left.M.dot(Z), left.M.dot(left_d3_), rod_invariants(left, f, twist_ratio_).H};
-}
-
-template <class D>
-template <class S>
-void BoundaryProblem<D>::residual(const S* x, S* r) const {
-  end_residual<S>(end_state<S>(x), r);
-}
-
-template <class D>
-template <class S>
-void BoundaryProblem<D>::end_residual(const RodIvpState<S>& end, S* r) const {
-  switch (kind_) {
-    case ProblemKind::ClampedLoaded: {
-      // kappa(L) - kappa_bar(L) with kappa_i = M . d_i, kappa_3 = M . d3 / b and kappa_bar from M_R
-      // (Sec. 3.1, eqn 18).
-      const Vec3<S> dM = end.M - cast<S>(right_moment_);
-      r[0] = dM.dot(end.d1);
-      r[1] = dM.dot(end.d2);
-      r[2] = dM.dot(end.d3) / cast<S>(twist_ratio_);
-      break;
-    }
-    case ProblemKind::ClampedPosition:
-    case ProblemKind::ClampedPinned:
-    case ProblemKind::ClampedClamped: {
-      const Vec3<S> dR = end.R - cast<S>(right_position_);
-      for (int i = 0; i < 3; ++i) r[i] = dR[i];
-      if (kind_ == ProblemKind::ClampedPinned) {
-        for (int i = 0; i < 3; ++i) r[3 + i] = end.M[i];
-      } else if (kind_ == ProblemKind::ClampedClamped) {
-        const Vec3<S> e1 = end.d1 - cast<S>(right_d1_), e2 = end.d2 - cast<S>(right_d2_);
-        for (int i = 0; i < 3; ++i) {
-          r[3 + i] = e1[i];
-          r[6 + i] = e2[i];
-        }
-      }
-      break;
-    }
-  }
+  const Vec3<D> Z = F > 0 ? Vec3<D>(f / F) : (Mn > 0 ? Vec3<D>(left.M / Mn) : rod_.d3);
+  return {F, left.M.dot(Z), left.M.dot(rod_.d3), rod_invariants(left, f, rod_.twist_ratio).H};
 }
 
 template <class D>
@@ -482,7 +574,7 @@ RodIvpState<D> BoundaryProblem<D>::initial_state(const std::vector<D>& x) const 
   using std::cos;
   using std::sin;
   using std::sqrt;
-  RodIvpState<D> y{left_position_, left_d1_, left_d2_, left_d3_, Vec3<D>::Zero()};
+  RodIvpState<D> y{rod_.position, rod_.d1, rod_.d2, rod_.d3, Vec3<D>::Zero()};
   if (unknowns_are_left_loads()) {
     y.M = Vec3<D>(x[3], x[4], x[5]);  // the unknowns are M(0) itself
     return y;
@@ -495,7 +587,7 @@ RodIvpState<D> BoundaryProblem<D>::initial_state(const std::vector<D>& x) const 
   const D alpha_sinb = sb > 0 ? D((p.Mz - p.M3 * p.z0) / sb) : D(0);
   const D cg = cos(p.gamma0), sg = sin(p.gamma0);
   const D k1 = -alpha_sinb * cg + p.P * sg, k2 = alpha_sinb * sg + p.P * cg;
-  y.M = k1 * left_d1_ + k2 * left_d2_ + p.M3 * left_d3_;
+  y.M = k1 * rod_.d1 + k2 * rod_.d2 + p.M3 * rod_.d3;
   return y;
 }
 
@@ -515,13 +607,39 @@ D BoundaryProblem<D>::cost(const std::vector<D>& x) const {
   return sum / 2;
 }
 
+namespace detail {
+/// A scaled integrator state at s as a RodSample in the units of the problem (EI), with kappa from
+/// M = kappa1 d1 + kappa2 d2 + b kappa3 d3.
 template <class D>
-std::pair<EndState<D>, EndState<D>> BoundaryProblem<D>::ends(const std::vector<D>& x) const {
-  const Vec3<D> force = this->force(x) * bending_stiffness_;
-  const auto in_file_units = [&](const RodIvpState<D>& y) {
-    return EndState<D>{y.R, y.d1, y.d2, force, y.M * bending_stiffness_};
-  };
-  return {in_file_units(initial_state(x)), in_file_units(end_state<D>(x.data()))};
+RodSample<D> to_sample(const D& s, const RodIvpState<D>& y, const Vec3<D>& force, const D& EI, const D& b) {
+  return RodSample<D>{s,     y.R,   y.d1, y.d2, y.d3, Vec3<D>(y.M.dot(y.d1), y.M.dot(y.d2), y.M.dot(y.d3) / b),
+                      force, y.M * EI};
+}
+}  // namespace detail
+
+template <class D>
+std::pair<RodSample<D>, RodSample<D>> BoundaryProblem<D>::ends(const std::vector<D>& x) const {
+  const Vec3<D> f = force(x) * bending_stiffness();
+  return {detail::to_sample(D(0), initial_state(x), f, bending_stiffness(), rod_.twist_ratio),
+          detail::to_sample(rod_.length, end_state<D>(x.data()), f, bending_stiffness(), rod_.twist_ratio)};
+}
+
+template <class D>
+std::vector<RodSample<D>> BoundaryProblem<D>::samples(const std::vector<D>& x, const std::vector<D>& s) const {
+  const Vec3<D> f = force(x) * bending_stiffness();
+  const std::vector<RodIvpState<D>> y = states<D>(x.data(), s);
+  std::vector<RodSample<D>> out;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    out.push_back(detail::to_sample(s[i], y[i], f, bending_stiffness(), rod_.twist_ratio));
+  return out;
+}
+
+template <class D>
+std::vector<RodSample<D>> BoundaryProblem<D>::samples(const std::vector<D>& x, int n) const {
+  if (n < 1) throw InvalidInput("samples", "needs n >= 1, got " + std::to_string(n));
+  std::vector<D> s;
+  for (int i = 0; i <= n; ++i) s.push_back(rod_.length * D(i) / D(n));
+  return samples(x, s);
 }
 
 }  // namespace kirchhoff

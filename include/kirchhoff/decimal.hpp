@@ -10,6 +10,8 @@
 ///
 /// to_decimal_string<T>: double, long double: the shortest text that reads back exactly;
 /// Binary128: 36 significant digits (max_digits10); Mpfr: digits10 of the number's precision + 2.
+///
+/// to_problem<T>, to_rod<T>: a problem or rod as written in a file, in T (the file's units kept).
 
 #include <array>
 #include <charconv>
@@ -18,6 +20,7 @@
 #include <string>
 #include <type_traits>
 
+#include "kirchhoff/errors.hpp"
 #include "kirchhoff/problem.hpp"
 #include "kirchhoff/scalar.hpp"
 
@@ -80,6 +83,64 @@ std::string to_decimal_string(const T& x) {
   } else {
     return x.str();
   }
+}
+
+template <class T>
+Vec3<T> to_vec3(const Decimal3& v) {
+  return Vec3<T>(to_scalar<T>(v[0]), to_scalar<T>(v[1]), to_scalar<T>(v[2]));
+}
+
+/// The rod in T. A physical rod: EI = E pi r^4 / 4 (the second moment of area of a circular
+/// section; pi r^4 / 2 as printed in the paper does not reproduce Table 1: f1 at the start is 5.115
+/// with it, 5.091 with pi r^4 / 4) and b = 1 / (1 + nu). Throws InvalidInput naming the material
+/// field outside its range (E > 0, -1 < nu <= 1/2, r > 0).
+template <class T>
+Rod<T> to_rod(const RodSpec& rod) {
+  Rod<T> out{to_scalar<T>(rod.length), T(1), T(1)};
+  if (!rod.physical()) {
+    out.twist_ratio = to_scalar<T>(*rod.twist_ratio);
+    return out;
+  }
+  if (!rod.young_modulus || !rod.poisson_ratio || !rod.radius)
+    throw InvalidInput("rod", "needs twist_ratio (scaled rod) or young_modulus, poisson_ratio and radius");
+  const T E = to_scalar<T>(*rod.young_modulus), nu = to_scalar<T>(*rod.poisson_ratio), r = to_scalar<T>(*rod.radius);
+  if (!(E > 0)) throw InvalidInput("rod.young_modulus", "must be > 0, got " + rod.young_modulus->text);
+  if (!(nu > -1 && nu <= T(0.5)))
+    throw InvalidInput("rod.poisson_ratio", "must be in (-1, 0.5], got " + rod.poisson_ratio->text);
+  if (!(r > 0)) throw InvalidInput("rod.radius", "must be > 0, got " + rod.radius->text);
+  out.twist_ratio = 1 / (1 + nu);
+  out.bending_stiffness = E * ScalarTraits<T>::pi() * r * r * r * r / 4;
+  return out;
+}
+
+namespace detail {
+template <class T>
+T convert_number(const Decimal& d) {
+  return to_scalar<T>(d);
+}
+template <class T>
+Vec3<T> convert_number(const Decimal3& v) {
+  return to_vec3<T>(v);
+}
+/// The same right end with every field converted to T.
+template <class T, template <class> class End>
+End<T> convert_end(const End<Decimal>& end) {
+  End<T> out;
+  std::apply([&](auto&... to) { std::apply([&](const auto&... from) { ((to = convert_number<T>(from)), ...); }, end.tie()); },
+             out.tie());
+  return out;
+}
+}  // namespace detail
+
+/// The problem in T: every number from its decimal text at the precision of T.
+template <class T>
+Problem<T> to_problem(const Problem<Decimal>& spec) {
+  Problem<T> out;
+  out.rod = to_rod<T>(spec.rod);
+  out.left = {to_vec3<T>(spec.left.position), to_vec3<T>(spec.left.d1), to_vec3<T>(spec.left.d2)};
+  out.right = std::visit([](const auto& end) { return RightEnd<T>(detail::convert_end<T>(end)); }, spec.right);
+  for (const auto& [name, value] : spec.start) out.start[name] = to_scalar<T>(value);
+  return out;
 }
 
 }  // namespace kirchhoff

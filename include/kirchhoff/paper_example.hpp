@@ -14,16 +14,12 @@ namespace kirchhoff {
 inline ProblemSpec paper_example(const std::string& length, const std::string& start_M3, const std::string& start_P) {
   const auto dec = [](const std::string& text) { return Decimal(text, std::stod(text)); };
   ProblemSpec spec;
-  spec.kind = ProblemKind::ClampedLoaded;
   spec.rod.length = dec(length);
   spec.rod.young_modulus = dec("3.89e10");
   spec.rod.poisson_ratio = dec("0.25");
   spec.rod.radius = dec("0.005");
-  spec.left_position = {dec("0"), dec("0"), dec("0")};
-  spec.left_d1 = {dec("0"), dec("0"), dec("1")};
-  spec.left_d2 = {dec("1"), dec("0"), dec("0")};
-  spec.right_force = Decimal3{dec("0"), dec("0"), dec("-2")};
-  spec.right_moment = Decimal3{dec("0"), dec("0"), dec("5")};
+  spec.left = {{dec("0"), dec("0"), dec("0")}, {dec("0"), dec("0"), dec("1")}, {dec("1"), dec("0"), dec("0")}};
+  spec.right = LoadedEnd<Decimal>{{dec("0"), dec("0"), dec("-2")}, {dec("0"), dec("0"), dec("5")}};
   spec.start = {{"M3", dec(start_M3)}, {"P", dec(start_P)}};
   return spec;
 }

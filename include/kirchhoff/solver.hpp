@@ -6,8 +6,8 @@
 ///            through the templated closed form), always in double;
 ///   polish   Newton (minimum-norm Gauss-Newton steps) at the working precision, with a
 ///            central-difference Jacobian in that precision, until the residual stops falling.
-/// A SolveSummary (Ceres style) reports every stage; `converged` is never set for a residual norm
-/// above the tolerance.
+/// Options and termination reasons: solve_options.hpp. A SolveSummary (Ceres style) reports every
+/// stage with its termination; `Converged` is never set for a residual norm above the tolerance.
 
 #include <chrono>
 #include <new>
@@ -19,6 +19,7 @@
 #include "kirchhoff/problem.hpp"
 #include "kirchhoff/scalar.hpp"
 #include "kirchhoff/shooting.hpp"
+#include "kirchhoff/solve_options.hpp"
 
 namespace kirchhoff {
 
@@ -29,23 +30,17 @@ enum class SolveStatus {
 };
 std::string to_string(SolveStatus status);
 
-struct SolveOptions {
-  std::vector<std::string> stages{"simplex", "ceres"};  ///< any ordered subset of simplex, ceres, polish
-  double tolerance = 1e-12;   ///< target for the residual norm (scaled units)
-  int max_evaluations = 5000; ///< per stage, residual evaluations
-  /// Validates the stage names and numbers; throws InvalidInput naming "solver.<field>".
-  void validate() const;
-  static SolveOptions from_spec(const SolverSpec& spec);
-};
-
 /// One stage of a solve.
 struct StageSummary {
-  std::string name;          ///< simplex, ceres or polish
+  Stage stage = Stage::Simplex;
   int evaluations = 0;       ///< residual (or cost) evaluations; a Ceres Jacobian counts as one
   double initial_cost = 0;   ///< |r|^2/2 when the stage started
   double final_cost = 0;     ///< |r|^2/2 when it stopped
   double seconds = 0;        ///< wall time
-  std::string message;       ///< why it stopped
+  Termination termination = Termination::NotEvaluable;
+  /// |J^T r| where the stage stopped, where it knows it (ceres, polish); NaN otherwise.
+  double gradient_norm = std::numeric_limits<double>::quiet_NaN();
+  std::string message;       ///< the minimiser's own words
 };
 
 template <class T>
@@ -63,6 +58,9 @@ struct SolveSummary {
   double tolerance = 0;                    ///< the target for residual_norm
   std::vector<StageSummary> stages;
   double seconds = 0;                      ///< all stages
+  Termination termination = Termination::NotEvaluable;  ///< Converged exactly when status is
+  /// |J^T r| at the result, computed when it did not converge (or with compute_rank); NaN otherwise.
+  double gradient_norm = std::numeric_limits<double>::quiet_NaN();
   int jacobian_rank = -1;                  ///< numerical rank of dr/dx at the result (-1: not computed)
   int family_dimension = 0;                ///< unknowns - rank: dimension of the solutions through it
   std::string message;                     ///< why the status is what it is
@@ -72,11 +70,16 @@ struct SolveSummary {
   std::string BriefReport() const;
 };
 
-/// Solves the problem of `spec` in the scalar T (set the Mpfr precision before calling).
+/// Solves the problem of `spec` with its solver options in the scalar T (set the Mpfr precision
+/// before calling).
 /// Throws InvalidInput for bad input; a solver that does not reach the tolerance returns
 /// NotConverged, one that cannot evaluate the problem at all returns Failed.
 template <class T>
 SolveSummary<T> solve(const ProblemSpec& spec, const SolveOptions& options);
+template <class T>
+SolveSummary<T> solve(const ProblemSpec& spec) {
+  return solve<T>(spec, spec.solver.options);
+}
 
 /// The same from an explicit start (in the order of problem.unknown_names()).
 template <class T>
@@ -94,21 +97,28 @@ SolveSummary<double> solve_by_shooting(const BoundaryProblem<double>& problem, c
 
 namespace detail {
 
-/// Residual of a problem as a total function: false (and no output) where the closed form
-/// rejects the parameters or a value is not finite.
-template <class T>
-bool try_residual(const BoundaryProblem<T>& problem, const std::vector<T>& x, std::vector<T>& r) {
-  r.assign(problem.num_residuals(), T(0));
+/// Runs `fill(r)`, which writes n residuals to r; false where it throws (the closed form or the
+/// integration rejects the iterate) or a residual is not finite. std::bad_alloc propagates: out of
+/// memory is not an infeasible iterate.
+template <class T, class Fill>
+bool evaluates(Fill&& fill, T* r, int n) {
   try {
-    problem.template residual<T>(x.data(), r.data());
+    fill(r);
   } catch (const std::bad_alloc&) {
-    throw;  // out of memory is not an infeasible iterate
+    throw;
   } catch (const std::exception&) {
     return false;
   }
-  for (const T& ri : r)
-    if (!is_finite(ri)) return false;
+  for (int i = 0; i < n; ++i)
+    if (!is_finite(r[i])) return false;
   return true;
+}
+
+/// Residual of a problem as a total function: false where it cannot be evaluated (evaluates).
+template <class T>
+bool try_residual(const BoundaryProblem<T>& problem, const std::vector<T>& x, std::vector<T>& r) {
+  r.assign(problem.num_residuals(), T(0));
+  return evaluates([&](T* out) { problem.template residual<T>(x.data(), out); }, r.data(), problem.num_residuals());
 }
 
 template <class T>
@@ -120,6 +130,7 @@ T half_squared_norm(const std::vector<T>& r) {
 
 /// Nelder-Mead (standard coefficients 1, 2, 1/2, 1/2) on cost(x) = |r(x)|^2/2, for T without
 /// GSL. Stops at cost <= target_cost, a simplex diameter <= size_tolerance, or max_evaluations.
+/// `stage.message` says which.
 template <class T, class Cost>
 std::vector<T> nelder_mead(const Cost& cost, std::vector<T> x0, const std::vector<T>& step,
                            const T& target_cost, const T& size_tolerance, int max_evaluations,

@@ -15,6 +15,7 @@
 
 #include "cli/cli_support.hpp"
 #include "cli/commands.hpp"
+#include "io/solve_json.hpp"
 #include "kirchhoff/paper_example.hpp"
 #include "kirchhoff/solver.hpp"
 #include "plot/plot_rods.hpp"
@@ -68,10 +69,6 @@ std::string fmt(double x, const char* format = "%.6g") {
 template <class T>
 nlohmann::ordered_json summary_json(const BoundaryProblem<T>& problem, const SolveSummary<T>& s,
                                     const std::vector<T>& start) {
-  nlohmann::ordered_json stages = nlohmann::ordered_json::array();
-  for (const StageSummary& st : s.stages)
-    stages.push_back({{"name", st.name}, {"evaluations", st.evaluations}, {"seconds", st.seconds},
-                      {"message", st.message}});
   nlohmann::ordered_json unknowns = nlohmann::ordered_json::object(), decimal = nlohmann::ordered_json::object();
   for (std::size_t i = 0; i < s.unknowns.size(); ++i) {
     unknowns[s.unknown_names[i]] = to_double(s.unknowns[i]);
@@ -83,7 +80,7 @@ nlohmann::ordered_json summary_json(const BoundaryProblem<T>& problem, const Sol
                            {"unknowns", unknowns},
                            {"cost", to_double(s.cost)},
                            {"residual_norm", to_double(s.residual_norm)},
-                           {"stages", stages},
+                           {"stages", io::stages_json(s.stages)},
                            {"seconds", s.seconds}};
   if (s.precision_bits > 53) j["decimal"] = {{"unknowns", decimal}, {"residual_norm", to_decimal_string(s.residual_norm)}};
   return j;
@@ -101,12 +98,10 @@ std::string stage_evaluations(const std::vector<StageSummary>& stages) {
   return text + " = " + std::to_string(total_evaluations(stages));
 }
 
-/// The centreline of a solution: `n` + 1 points in the global frame.
+/// The centreline of a solution: `n` + 1 points in the global frame (BoundaryProblem::samples).
 std::vector<Vec3<double>> centreline(const BoundaryProblem<double>& problem, const std::vector<double>& x, int n) {
-  const PlacedRod<double> placed = problem.place<double>(x.data());
-  const ClosedFormRod<double> rod(placed.parameters);
   std::vector<Vec3<double>> points;
-  for (int i = 0; i <= n; ++i) points.push_back(placed.origin + placed.axes * rod.state(problem.length() * i / n).R);
+  for (const RodSample<double>& sample : problem.samples(x, n)) points.push_back(sample.position);
   return points;
 }
 
@@ -128,7 +123,7 @@ int run_paper(const PaperCommandOptions& options) {
     const std::vector<double> start = problem.start();
 
     SolveOptions double_options;
-    double_options.stages = {"simplex", "ceres"};
+    double_options.stages = {Stage::Simplex, Stage::Ceres};
     double_options.tolerance = 1e-12;
     const SolveSummary<double> ours = solve<double>(problem, problem, start, double_options);
     all_converged = all_converged && ours.status == SolveStatus::Converged;
@@ -142,7 +137,7 @@ int run_paper(const PaperCommandOptions& options) {
       MpfrPrecisionGuard precision(256);
       const BoundaryProblem<Mpfr> problem_mpfr(spec);
       SolveOptions mpfr_options;
-      mpfr_options.stages = {"simplex", "ceres", "polish"};
+      mpfr_options.stages = {Stage::Simplex, Stage::Ceres, Stage::Polish};
       mpfr_options.tolerance = 1e-70;
       const SolveSummary<Mpfr> s = solve<Mpfr>(problem_mpfr, problem, problem_mpfr.start(), mpfr_options);
       mpfr_json = summary_json(problem_mpfr, s, problem_mpfr.start());
@@ -161,14 +156,14 @@ int run_paper(const PaperCommandOptions& options) {
     const std::vector<double> printed{std::stod(c.end_m3), std::stod(c.end_p)};
     const double printed_norm = std::sqrt(2 * problem.cost(printed));
     SolveOptions polish_options;
-    polish_options.stages = {"ceres", "polish"};
+    polish_options.stages = {Stage::Ceres, Stage::Polish};
     polish_options.tolerance = 1e-12;
     const SolveSummary<double> nearest = solve<double>(problem, problem, printed, polish_options);
     const double nearest_distance = distance(nearest.unknowns, printed);
 
     // The shooting baseline from our solutions (Ceres only, rk8pd at 1e-12).
     SolveOptions shooting_options;
-    shooting_options.stages = {"ceres"};
+    shooting_options.stages = {Stage::Ceres};
     shooting_options.tolerance = 1e-12;
     Rk8pdOptions ivp;
     ivp.rel_tol = 1e-12;

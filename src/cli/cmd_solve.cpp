@@ -24,7 +24,8 @@ int run_solve(const SolveCommandOptions& options) {
   if (options.samples < 0) throw InvalidInput("--samples", "must be >= 0");
   const ProblemSpec spec = io::read_problem_file(options.file);
   const int bits = working_precision(options.precision_bits, spec.solver.precision_bits);
-  const SolveOptions solve_options = SolveOptions::from_spec(spec.solver);
+  SolveOptions solve_options = spec.solver.options;
+  solve_options.compute_rank = true;  // reported: jacobian_rank, family_dimension
   return with_scalar_for_bits(bits, [&]<class T>() {
     const BoundaryProblem<T> problem(spec);
     const BoundaryProblem<double> problem_double(spec);
@@ -37,8 +38,9 @@ int run_solve(const SolveCommandOptions& options) {
       for (std::size_t i = 0; i < summary.unknowns.size(); ++i)
         std::cout << "  " << summary.unknown_names[i] << " = " << to_decimal_string(summary.unknowns[i]) << '\n';
       for (const StageSummary& s : summary.stages)
-        std::cout << "  stage " << s.name << ": " << s.evaluations << " evaluations, cost " << s.initial_cost
-                  << " -> " << s.final_cost << ", " << s.seconds << " s (" << s.message << ")\n";
+        std::cout << "  stage " << to_string(s.stage) << ": " << s.evaluations << " evaluations, cost "
+                  << s.initial_cost << " -> " << s.final_cost << ", " << s.seconds << " s, " << to_string(s.termination)
+                  << " (" << s.message << ")\n";
       for (const auto& warning : result["warnings"]) std::cout << "  warning: " << warning.get<std::string>() << '\n';
     }
     std::cerr << summary.BriefReport() << '\n';

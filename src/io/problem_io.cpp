@@ -11,7 +11,7 @@
 #include <sstream>
 #include <vector>
 
-#include "kirchhoff/frame.hpp"
+#include "kirchhoff/boundary.hpp"
 
 namespace kirchhoff::io {
 
@@ -228,19 +228,15 @@ class ObjectReader {
   std::set<std::string> read_;
 };
 
-void require_positive(const Decimal& d, const std::string& path) {
-  if (!(d.value > 0)) throw InvalidInput(path, "must be > 0, got " + d.text);
-}
-
 void require_non_negative(const Decimal& d, const std::string& path) {
   if (!(d.value >= 0)) throw InvalidInput(path, "must be >= 0, got " + d.text);
 }
 
+/// The rod's fields; their values are checked by the library (to_rod, validate_rod).
 RodSpec read_rod(const json& node, const std::string& path) {
   ObjectReader reader(node, path);
   RodSpec rod;
   rod.length = reader.decimal("length");
-  require_positive(rod.length, reader.path("length"));
   const bool any_physical =
       reader.has("young_modulus") || reader.has("poisson_ratio") || reader.has("radius");
   if (reader.has("twist_ratio")) {
@@ -248,72 +244,89 @@ RodSpec read_rod(const json& node, const std::string& path) {
       throw InvalidInput(path, "give either twist_ratio (scaled rod) or young_modulus, poisson_ratio "
                                "and radius (physical rod), not both");
     rod.twist_ratio = reader.decimal("twist_ratio");
-    require_positive(*rod.twist_ratio, reader.path("twist_ratio"));
   } else {
     if (!any_physical)
       throw InvalidInput(path, "needs twist_ratio (scaled rod) or young_modulus, poisson_ratio and "
                                "radius (physical rod)");
     rod.young_modulus = reader.decimal("young_modulus");
-    require_positive(*rod.young_modulus, reader.path("young_modulus"));
     rod.poisson_ratio = reader.decimal("poisson_ratio");
-    if (!(rod.poisson_ratio->value > -1 && rod.poisson_ratio->value <= 0.5))
-      throw InvalidInput(reader.path("poisson_ratio"), "must be in (-1, 0.5], got " + rod.poisson_ratio->text);
     rod.radius = reader.decimal("radius");
-    require_positive(*rod.radius, reader.path("radius"));
   }
   reader.finish();
+  validate_rod(to_rod<double>(rod));
   return rod;
 }
 
-/// The double values of a vector, for the library's frame check (kirchhoff/frame.hpp).
-Vec3<long double> long_double_values(const Decimal3& d) {
-  return Vec3<long double>(d[0].value, d[1].value, d[2].value);
+/// Optional numeric members of `reader` into their fields, when present.
+void read_optional(ObjectReader& reader, const std::string& key, double& field) {
+  if (const auto d = reader.optional_decimal(key)) field = d->value;
+}
+void read_optional(ObjectReader& reader, const std::string& key, int& field) {
+  if (reader.has(key)) field = reader.integer(key);
 }
 
-const std::vector<std::string>& known_stages() {
-  static const std::vector<std::string> stages{"simplex", "ceres", "polish"};
-  return stages;
-}
-
-/// Reads the members of "solver" that `keys` lists (the others are unknown fields).
+/// Reads the members of "solver" that `keys` lists (the others are unknown fields); the values
+/// are checked by SolveOptions::validate, which names the field.
 SolverSpec read_solver(const json& node, const std::string& path, const std::set<std::string>& keys) {
   ObjectReader reader(node, path);
   SolverSpec solver;
-  if (keys.count("stages") != 0) {
+  SolveOptions& o = solver.options;
+  const auto wanted = [&](const char* key) { return keys.count(key) != 0; };
+  if (wanted("stages")) {
     if (const json* stages = reader.optional_member("stages")) {
       const std::string stages_path = reader.path("stages");
       if (!stages->is_array() || stages->empty())
         throw InvalidInput(stages_path, "expected a non-empty array of stage names");
-      solver.stages.clear();
+      o.stages.clear();
       for (std::size_t i = 0; i < stages->size(); ++i) {
-        const std::string name = read_string((*stages)[i], element_path(stages_path, i));
-        const auto& known = known_stages();
-        if (std::find(known.begin(), known.end(), name) == known.end())
-          throw InvalidInput(element_path(stages_path, i),
-                             "unknown stage '" + name + "' (expected simplex, ceres or polish)");
-        if (std::find(solver.stages.begin(), solver.stages.end(), name) != solver.stages.end())
-          throw InvalidInput(element_path(stages_path, i), "stage '" + name + "' given twice");
-        solver.stages.push_back(name);
+        const std::string element = element_path(stages_path, i);
+        o.stages.push_back(stage_from_string(read_string((*stages)[i], element), element));
       }
     }
   }
-  if (keys.count("precision_bits") != 0 && reader.has("precision_bits")) {
+  if (wanted("precision_bits") && reader.has("precision_bits")) {
     solver.precision_bits = reader.integer("precision_bits");
     check_precision_bits(solver.precision_bits, reader.path("precision_bits"));
   }
-  if (keys.count("tolerance") != 0) {
-    if (const auto tolerance = reader.optional_decimal("tolerance")) {
-      require_positive(*tolerance, reader.path("tolerance"));
-      solver.tolerance = tolerance->value;
+  if (wanted("tolerance")) read_optional(reader, "tolerance", o.tolerance);
+  if (wanted("max_evaluations")) read_optional(reader, "max_evaluations", o.max_evaluations);
+  if (wanted("divergence_bound")) read_optional(reader, "divergence_bound", o.divergence_bound);
+  if (wanted("rank_threshold")) read_optional(reader, "rank_threshold", o.rank_threshold);
+  // The stages' constants (solve_options.hpp), each optional.
+  const auto stage_object = [&](const char* key, const auto& read_members) {
+    if (!wanted(key)) return;
+    if (const json* member = reader.optional_member(key)) {
+      ObjectReader stage(*member, reader.path(key));
+      read_members(stage);
+      stage.finish();
     }
-  }
-  if (keys.count("max_evaluations") != 0 && reader.has("max_evaluations")) {
-    solver.max_evaluations = reader.integer("max_evaluations");
-    if (solver.max_evaluations < 1)
-      throw InvalidInput(reader.path("max_evaluations"), "must be >= 1");
-  }
+  };
+  stage_object("simplex", [&](ObjectReader& r) {
+    read_optional(r, "step_fraction", o.simplex.step_fraction);
+    read_optional(r, "min_step", o.simplex.min_step);
+    read_optional(r, "size_tolerance", o.simplex.size_tolerance);
+  });
+  stage_object("ceres", [&](ObjectReader& r) {
+    read_optional(r, "function_tolerance", o.ceres.function_tolerance);
+    read_optional(r, "gradient_tolerance", o.ceres.gradient_tolerance);
+    read_optional(r, "parameter_tolerance", o.ceres.parameter_tolerance);
+  });
+  stage_object("polish", [&](ObjectReader& r) {
+    read_optional(r, "max_iterations", o.polish.max_iterations);
+    read_optional(r, "max_halvings", o.polish.max_halvings);
+    read_optional(r, "step_floor_ulps", o.polish.step_floor_ulps);
+  });
   reader.finish();
+  o.validate();
   return solver;
+}
+
+/// Every member "solver" of a problem file may have.
+const std::set<std::string>& problem_solver_keys() {
+  static const std::set<std::string> keys{"stages",   "precision_bits",   "tolerance",      "max_evaluations",
+                                          "simplex",  "ceres",            "polish",         "divergence_bound",
+                                          "rank_threshold"};
+  return keys;
 }
 
 std::map<std::string, Decimal> read_start(const json& node, const std::string& path, ProblemKind kind) {
@@ -329,9 +342,7 @@ std::map<std::string, Decimal> read_start(const json& node, const std::string& p
 
 std::string expected_file_kinds() {
   std::string list;
-  for (auto kind : {ProblemKind::ClampedLoaded, ProblemKind::ClampedPosition, ProblemKind::ClampedPinned,
-                    ProblemKind::ClampedClamped})
-    list += to_string(kind) + ", ";
+  for (ProblemKind kind : all_problem_kinds()) list += to_string(kind) + ", ";
   return list + "closed-form";
 }
 
@@ -386,45 +397,43 @@ ProblemSpec parse_problem(const json& document) {
     throw InvalidInput("kind", "a closed-form file is evaluated by `kirchhoff eval`, not solved");
   ObjectReader top(document, "");
   ProblemSpec problem;
-  problem.kind = problem_kind_from_string(top.string("kind"));
+  problem.right = right_end_of_kind<Decimal>(problem_kind_from_string(top.string("kind")));
   problem.rod = read_rod(top.member("rod"), "rod");
 
   ObjectReader left(top.member("left"), "left");
-  problem.left_position = left.decimal3("position");
-  problem.left_d1 = left.decimal3("d1");
-  problem.left_d2 = left.decimal3("d2");
+  problem.left.position = left.decimal3("position");
+  problem.left.d1 = left.decimal3("d1");
+  problem.left.d2 = left.decimal3("d2");
   left.finish();
-  check_frame(long_double_values(problem.left_d1), long_double_values(problem.left_d2), "left.d1", "left.d2");
 
+  // The kind's fields, where its type (problem.hpp) says they are: "right.<name>" or "<name>".
   ObjectReader right(top.member("right"), "right");
-  switch (problem.kind) {
-    case ProblemKind::ClampedLoaded:
-      problem.right_force = right.decimal3("force");
-      problem.right_moment = right.decimal3("moment");
-      break;
-    case ProblemKind::ClampedPosition:
-    case ProblemKind::ClampedPinned:
-      problem.right_position = right.decimal3("position");
-      break;
-    case ProblemKind::ClampedClamped:
-      problem.right_position = right.decimal3("position");
-      problem.right_d1 = right.decimal3("d1");
-      problem.right_d2 = right.decimal3("d2");
-      check_frame(long_double_values(*problem.right_d1), long_double_values(*problem.right_d2), "right.d1",
-                  "right.d2");
-      break;
-  }
+  std::visit(
+      [&](auto& end) {
+        std::size_t i = 0;
+        const auto read = [&](auto& field) {
+          std::string path = end.fields[i++];
+          const bool in_right = path.rfind("right.", 0) == 0;
+          ObjectReader& reader = in_right ? right : top;
+          const std::string key = in_right ? path.substr(6) : path;
+          if constexpr (std::is_same_v<std::decay_t<decltype(field)>, Decimal3>) {
+            field = reader.decimal3(key);
+          } else {
+            field = reader.decimal(key);
+          }
+        };
+        std::apply([&](auto&... fields) { (read(fields), ...); }, end.tie());
+      },
+      problem.right);
   right.finish();
 
-  if (problem.kind == ProblemKind::ClampedPosition) {
-    problem.tension = top.decimal("tension");
-    require_non_negative(*problem.tension, "tension");
-  }
   if (const json* start = top.optional_member("start"))
-    problem.start = read_start(*start, "start", problem.kind);
+    problem.start = read_start(*start, "start", problem.kind());
   if (const json* solver = top.optional_member("solver"))
-    problem.solver = read_solver(*solver, "solver", {"stages", "precision_bits", "tolerance", "max_evaluations"});
+    problem.solver = read_solver(*solver, "solver", problem_solver_keys());
   top.finish();
+  // The numbers' ranges and the frames are the library's to check (the messages name the field).
+  const BoundaryProblem<double> validated(problem);
   return problem;
 }
 

@@ -49,15 +49,10 @@ ClosedFormSpec parse_closed_form_text(const std::string& text);
 ProblemSpec read_problem_file(const std::filesystem::path& path);
 ClosedFormSpec read_closed_form_file(const std::filesystem::path& path);
 
-/// EI and b of a rod: kirchhoff::detail::bending_stiffness and twist_ratio (boundary.hpp), the
-/// one place where I = pi r^4 / 4 is chosen.
-using kirchhoff::detail::bending_stiffness;
-using kirchhoff::detail::twist_ratio;
-
 /// The closed form's parameters of an eval file (integrals already in scaled units).
 template <class T>
 RodParameters<T> rod_parameters(const ClosedFormSpec& spec) {
-  return RodParameters<T>{twist_ratio<T>(spec.rod), to_scalar<T>(spec.F),  to_scalar<T>(spec.Mz),
+  return RodParameters<T>{to_rod<T>(spec.rod).twist_ratio, to_scalar<T>(spec.F),  to_scalar<T>(spec.Mz),
                           to_scalar<T>(spec.M3),    to_scalar<T>(spec.P),  to_scalar<T>(spec.z0),
                           to_scalar<T>(spec.alpha0), to_scalar<T>(spec.gamma0)};
 }

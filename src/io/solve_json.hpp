@@ -22,12 +22,31 @@ namespace kirchhoff::io {
 inline constexpr double kFrameAdjustmentWarning = 1e-15;
 
 template <class T>
-nlohmann::ordered_json end_json(const EndState<T>& end, NumberForm form, const std::string& where) {
+nlohmann::ordered_json end_json(const RodSample<T>& end, NumberForm form, const std::string& where) {
   return {{"position", encode_vector(end.position, form, where + ".position")},
           {"d1", encode_vector(end.d1, form, where + ".d1")},
           {"d2", encode_vector(end.d2, form, where + ".d2")},
           {"force", encode_vector(end.force, form, where + ".force")},
           {"moment", encode_vector(end.moment, form, where + ".moment")}};
+}
+
+/// x as a JSON number, or null where it is not finite (not computed, or infinite).
+inline nlohmann::ordered_json finite_or_null(double x) {
+  return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json();
+}
+
+/// The stages of a solve: name, evaluations, final cost, seconds, termination, gradient norm, message.
+inline nlohmann::ordered_json stages_json(const std::vector<StageSummary>& stages) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const StageSummary& s : stages)
+    out.push_back({{"name", to_string(s.stage)},
+                   {"evaluations", s.evaluations},
+                   {"cost", finite_or_null(s.final_cost)},
+                   {"seconds", s.seconds},
+                   {"termination", to_string(s.termination)},
+                   {"gradient_norm", finite_or_null(s.gradient_norm)},
+                   {"message", s.message}});
+  return out;
 }
 
 /// `samples` > 0 adds samples + 1 equally spaced centreline points in the global frame.
@@ -41,14 +60,12 @@ nlohmann::ordered_json solve_result_json(const BoundaryProblem<T>& problem, cons
   // Integrals, ends and centreline samples in T, by the routes the residual takes (so they exist
   // wherever it does), encoded below in both forms (the "decimal" part repeats them).
   std::optional<typename BoundaryProblem<T>::Integrals> integrals;
-  std::optional<std::pair<EndState<T>, EndState<T>>> ends;
-  std::vector<T> sample_s;
-  std::vector<RodIvpState<T>> sample_states;
+  std::optional<std::pair<RodSample<T>, RodSample<T>>> ends;
+  std::vector<RodSample<T>> centreline;
   if (usable_point) {
     integrals = problem.integrals(summary.unknowns);
     ends = problem.ends(summary.unknowns);
-    for (int i = 0; samples > 0 && i <= samples; ++i) sample_s.push_back(problem.length() * T(i) / T(samples));
-    if (samples > 0) sample_states = problem.states(summary.unknowns.data(), sample_s);
+    if (samples > 0) centreline = problem.samples(summary.unknowns, samples);
   }
   add_reported_quantities(result, bits, [&](NumberForm form) {
     nlohmann::ordered_json q;
@@ -66,24 +83,19 @@ nlohmann::ordered_json solve_result_json(const BoundaryProblem<T>& problem, cons
       q["ends"] = {{"left", end_json(ends->first, form, "ends.left")}, {"right", end_json(ends->second, form, "ends.right")}};
       if (samples > 0) {
         nlohmann::ordered_json s = nlohmann::ordered_json::array(), position = nlohmann::ordered_json::array();
-        for (std::size_t i = 0; i < sample_s.size(); ++i) {
-          s.push_back(encode_number(sample_s[i], form, "samples.s"));
-          position.push_back(encode_vector(sample_states[i].R, form, "samples.position"));
+        for (const RodSample<T>& sample : centreline) {
+          s.push_back(encode_number(sample.s, form, "samples.s"));
+          position.push_back(encode_vector(sample.position, form, "samples.position"));
         }
         q["samples"] = {{"s", s}, {"position", position}};
       }
     }
     return q;
   });
-  nlohmann::ordered_json stages = nlohmann::ordered_json::array();
-  for (const StageSummary& s : summary.stages)
-    stages.push_back({{"name", s.name},
-                      {"evaluations", s.evaluations},
-                      {"cost", std::isfinite(s.final_cost) ? nlohmann::ordered_json(s.final_cost) : nlohmann::ordered_json()},
-                      {"seconds", s.seconds},
-                      {"message", s.message}});
-  result["stages"] = stages;
+  result["stages"] = stages_json(summary.stages);
   result["seconds"] = summary.seconds;
+  result["termination"] = to_string(summary.termination);
+  result["gradient_norm"] = finite_or_null(summary.gradient_norm);
   result["jacobian_rank"] = summary.jacobian_rank;
   result["family_dimension"] = summary.family_dimension;
   result["message"] = summary.message;

@@ -12,13 +12,17 @@ inline const char* const kForceMomentNames[] = {"force_x", "force_y", "force_z",
 /// the right end is for the caller to fill in.
 inline ProblemSpec scaled_problem(ProblemKind kind, double length) {
   ProblemSpec spec;
-  spec.kind = kind;
+  spec.right = right_end_of_kind<Decimal>(kind);
   spec.rod.length = length;
   spec.rod.twist_ratio = Decimal(0.8);
-  spec.left_position = {0.0, 0.0, 0.0};
-  spec.left_d1 = {1.0, 0.0, 0.0};
-  spec.left_d2 = {0.0, 1.0, 0.0};  // d3 = e_z
+  spec.left = {{0.0, 0.0, 0.0}, {1.0, 0.0, 0.0}, {0.0, 1.0, 0.0}};  // d3 = e_z
   return spec;
+}
+
+/// The right end of `spec`, which must be of the kind End (throws std::bad_variant_access).
+template <template <class> class End>
+End<Decimal>& right(ProblemSpec& spec) {
+  return std::get<End<Decimal>>(spec.right);
 }
 
 }  // namespace kirchhoff::test
