@@ -1,7 +1,7 @@
 #pragma once
 /// Benchmark definitions shared by `kirchhoff bench` and the kirchhoff_bench binary (bench/), so
 /// that both time exactly the same code. All cases run on the paper's example at L = 10
-/// (PROBLEM_FORMAT.md, "bench --json").
+/// (docs/cli.md, "bench").
 
 #include <string>
 

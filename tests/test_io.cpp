@@ -354,7 +354,7 @@ TEST(SolveJson, FrameOff1e13IsAdjustedAndReported) {
 }
 
 /// Above 53 bits the "decimal" part repeats every reported quantity of a solve, the ends and the
-/// samples included, with all the digits of the working precision (PROBLEM_FORMAT.md, "Results").
+/// samples included, with all the digits of the working precision (docs/results.md).
 TEST(SolveJson, DecimalPartRepeatsEndsAndSamples) {
   MpfrPrecisionGuard guard(256);
   const ProblemSpec spec = io::parse_problem_text(kPaperProblem.dump());

@@ -1,5 +1,5 @@
 #pragma once
-/// Clamp frames (d1, d2): the check of PROBLEM_FORMAT.md (unit and orthogonal to within 1e-12)
+/// Clamp frames (d1, d2): the check of docs/problem-format.md (unit and orthogonal to within 1e-12)
 /// and the nearest orthonormal pair at the working precision of T. A frame written with finitely
 /// many digits is orthonormal only to its last digit; a rod end, a rotation, matches it only once
 /// it has been replaced by the nearest rotation's columns at the working precision.

@@ -1,5 +1,5 @@
 #pragma once
-/// Boundary-value problems (PROBLEM_FORMAT.md), typed. Each kind is one type, the one place that
+/// Boundary-value problems (docs/problem-format.md), typed. Each kind is one type, the one place that
 /// defines its right-end data, where each datum sits in a problem file, its unknowns and sizes;
 /// the models in boundary.hpp give its start, placement and residual.
 ///

@@ -11,7 +11,7 @@
 
 namespace kirchhoff::cli {
 
-/// Exit statuses of PROBLEM_FORMAT.md.
+/// Exit statuses of docs/results.md.
 enum ExitStatus : int {
   kExitSuccess = 0,       ///< converged / success
   kExitNotConverged = 1,  ///< ran but did not converge, or failed while running

@@ -1,5 +1,5 @@
 // kirchhoff: static Kirchhoff rods by Shu & Weber's symbolic-numeric method.
-// The contract of the command line is ../shared/PROBLEM_FORMAT.md.
+// The command line: docs/cli.md; files and results: docs/problem-format.md, docs/results.md.
 #include <array>
 #include <iostream>
 #include <new>

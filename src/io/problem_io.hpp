@@ -1,5 +1,5 @@
 #pragma once
-/// Reading problem files (../shared/PROBLEM_FORMAT.md) into ProblemSpec and ClosedFormSpec.
+/// Reading problem files (docs/problem-format.md) into ProblemSpec and ClosedFormSpec.
 ///
 /// Every number may be a JSON number or a decimal string; the text is kept exactly as written
 /// (a JSON number keeps its literal text), so that an MPFR run receives every digit.

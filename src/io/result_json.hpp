@@ -1,9 +1,9 @@
 #pragma once
-/// Results as JSON (../shared/PROBLEM_FORMAT.md, "Results"): numbers are JSON numbers (double,
+/// Results as JSON (docs/results.md): numbers are JSON numbers (double,
 /// printed to round-trip); runs above 53 bits add a "decimal" object that repeats every reported
 /// quantity, in the same shape, as decimal strings with every digit the precision holds.
 /// Nothing non-finite is ever written: encoding one throws NonFiniteResult naming the quantity.
-/// Documents are ordered_json, so that members print in the order of PROBLEM_FORMAT.md.
+/// Documents are ordered_json, so that members print in the order of docs/results.md.
 
 #include <iosfwd>
 #include <stdexcept>

@@ -1,5 +1,5 @@
 #pragma once
-/// The result of `kirchhoff solve` (PROBLEM_FORMAT.md, "Results"): status, kind, precision,
+/// The result of `kirchhoff solve` (docs/results.md): status, kind, precision,
 /// unknowns, integrals (F, Mz, M3, H, scaled), residual norm and cost, the stages, both ends
 /// in the global frame and the units of the file, optional centreline samples, and the rank of
 /// the Jacobian with the dimension of the solution family, the frame adjustment (frame.hpp) and the
