@@ -2,6 +2,7 @@
 add_library(kirchhoff_lib
   instantiations.cpp
   solver.cpp
+  accuracy.cpp
   problem.cpp
   ivp_gsl.cpp
 )

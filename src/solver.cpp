@@ -262,29 +262,6 @@ using MatrixT = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
 template <class T>
 using VectorT = Eigen::Matrix<T, Eigen::Dynamic, 1>;
 
-/// Central-difference Jacobian in T: step eps^(1/3) max(1, |x_j|), error O(eps^(2/3)).
-template <class T>
-bool jacobian(const BoundaryProblem<T>& problem, const std::vector<T>& x, MatrixT<T>& J, int& evaluations) {
-  using std::abs;
-  using std::cbrt;
-  const int m = problem.num_residuals(), n = problem.num_unknowns();
-  J.resize(m, n);
-  const T h0 = cbrt(ScalarTraits<T>::epsilon());
-  std::vector<T> xp = x, rp, rm;
-  for (int j = 0; j < n; ++j) {
-    const T h = h0 * std::max<T>(T(1), abs(x[j]));
-    xp[j] = x[j] + h;
-    const bool ok_p = detail::try_residual(problem, xp, rp);
-    xp[j] = x[j] - h;
-    const bool ok_m = detail::try_residual(problem, xp, rm);
-    xp[j] = x[j];
-    evaluations += 2;
-    if (!ok_p || !ok_m) return false;
-    for (int i = 0; i < m; ++i) J(i, j) = (rp[i] - rm[i]) / (2 * h);
-  }
-  return true;
-}
-
 template <class T>
 T norm(const std::vector<T>& r) {
   using std::sqrt;
@@ -322,7 +299,7 @@ std::vector<T> newton_polish(const BoundaryProblem<T>& problem, std::vector<T> x
       break;
     }
     MatrixT<T> J;
-    if (!jacobian(problem, x, J, evals)) {
+    if (!detail::jacobian(problem, x, J, evals)) {
       stage.message = "Jacobian not evaluable";
       break;
     }
@@ -433,9 +410,10 @@ void finish_summary(SolveSummary<T>& out, bool evaluable, const std::vector<T>& 
       out.message = "the residual cannot be evaluated at the result";
       return;
     case Termination::Diverged:
-      out.status = SolveStatus::NotConverged;
-      std::snprintf(detail, sizeof detail, "diverged: an unknown left |x| <= %.3g or the cost is not finite",
-                    options.divergence_bound);
+      // Failed where the point reached cannot even be evaluated (nothing about it can be reported).
+      out.status = evaluable ? SolveStatus::NotConverged : SolveStatus::Failed;
+      std::snprintf(detail, sizeof detail, "diverged: an unknown left |x| <= %.3g%s", options.divergence_bound,
+                    evaluable ? "" : "; the residual cannot be evaluated there");
       break;
     case Termination::MaxEvaluations:
       out.status = SolveStatus::NotConverged;
@@ -594,7 +572,7 @@ SolveSummary<T> solve(const BoundaryProblem<T>& problem, const BoundaryProblem<d
   const bool ok = detail::try_residual(problem, x, r);
   int evaluations = 0;
   finish_summary(out, ok, r, problem.num_unknowns(), options,
-                 [&](MatrixT<T>& J) { return jacobian(problem, x, J, evaluations); });
+                 [&](MatrixT<T>& J) { return detail::jacobian(problem, x, J, evaluations); });
   out.seconds = seconds_since(t0);
   return out;
 }

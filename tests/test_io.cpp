@@ -303,7 +303,7 @@ TEST(ResultJson, NothingNonFiniteIsWritten) {
   RodState<double> state = zero_state();
   state.kappa = Vec3<double>(0, nan, 0);
   try {
-    io::eval_result_json(std::vector<RodState<double>>{state}, 53);
+    io::eval_result_json(std::vector<RodState<double>>{state}, {StateDigits{}}, 53);
     FAIL() << "expected NonFiniteResult";
   } catch (const io::NonFiniteResult& error) {
     EXPECT_EQ(error.quantity(), "points[0].kappa");
@@ -314,16 +314,28 @@ TEST(ResultJson, DecimalPartAbove53Bits) {
   RodState<double> state = zero_state();
   state.s = 2.5;
   state.d1 = Vec3<double>(1, 0, 0);
-  const auto at53 = io::eval_result_json(std::vector<RodState<double>>{state}, 53);
+  const auto at53 = io::eval_result_json(std::vector<RodState<double>>{state}, {StateDigits{}}, 53);
   EXPECT_EQ(at53["status"], "ok");
   EXPECT_FALSE(at53.contains("decimal"));
   EXPECT_EQ(at53["points"][0]["s"], 2.5);
   for (const char* key : {"s", "z", "alpha", "beta", "gamma", "kappa", "d1", "d2", "d3", "M", "R"})
     EXPECT_TRUE(at53["points"][0].contains(key)) << key;
-  const auto at64 = io::eval_result_json(std::vector<RodState<double>>{state}, 64);
+  const auto at64 = io::eval_result_json(std::vector<RodState<double>>{state}, {StateDigits{}}, 64);
   ASSERT_TRUE(at64.contains("decimal"));
   EXPECT_EQ(at64["decimal"]["points"][0]["s"], "2.5");
   EXPECT_EQ(at64["decimal"]["points"][0]["d1"][0], "1");
+}
+
+/// Estimated digits of 15 for every quantity (the writer's tests; the estimates are tested in
+/// test_accuracy).
+template <class T>
+SolveDigits many_digits(const BoundaryProblem<T>& problem) {
+  SolveDigits d;
+  d.evaluable = true;
+  d.unknowns.assign(problem.num_unknowns(), 15.0);
+  d.F = d.Mz = d.M3 = d.H = 15;
+  d.left = d.right = SolveDigits::End{15, 15, 15, 15, 15};
+  return d;
 }
 
 /// A frame within 1e-12 is accepted and replaced by the nearest rotation; the result reports by
@@ -337,7 +349,7 @@ TEST(SolveJson, FrameOff1e13IsAdjustedAndReported) {
     const BoundaryProblem<double> problem(spec);
     const SolveSummary<double> summary =
         solve<double>(problem, problem, problem.start(), spec.solver.options);
-    const nlohmann::ordered_json result = io::solve_result_json(problem, summary, 53, 0);
+    const nlohmann::ordered_json result = io::solve_result_json(problem, summary, many_digits(problem), 53, 0);
     EXPECT_EQ(result["status"], "converged");
     ASSERT_TRUE(result["warnings"].is_array());
     if (document == kHalfCircleFrameOff1e13) {
@@ -365,7 +377,7 @@ TEST(SolveJson, DecimalPartRepeatsEndsAndSamples) {
   options.tolerance = 1e-60;
   const SolveSummary<Mpfr> summary = solve<Mpfr>(problem, problem_double, problem.start(), options);
   ASSERT_EQ(summary.status, SolveStatus::Converged) << summary.BriefReport();
-  const nlohmann::ordered_json result = io::solve_result_json(problem, summary, 256, 4);
+  const nlohmann::ordered_json result = io::solve_result_json(problem, summary, many_digits(problem), 256, 4);
   ASSERT_TRUE(result.contains("decimal"));
   const nlohmann::ordered_json& decimal = result["decimal"];
   for (const char* end : {"left", "right"})
@@ -396,7 +408,7 @@ TEST(SolveJson, StraightRodWithoutLoadIsReported) {
   options.stages = {Stage::Polish};
   const SolveSummary<double> summary = solve<double>(problem, problem, problem.start(), options);
   ASSERT_EQ(summary.status, SolveStatus::Converged) << summary.BriefReport();
-  const nlohmann::ordered_json result = io::solve_result_json(problem, summary, 53, 3);
+  const nlohmann::ordered_json result = io::solve_result_json(problem, summary, many_digits(problem), 53, 3);
   EXPECT_EQ(result["integrals"]["F"].get<double>(), 0.0);
   EXPECT_EQ(result["integrals"]["H"].get<double>(), 0.0);
   EXPECT_EQ(result["samples"]["position"].size(), 4u);

@@ -150,6 +150,18 @@ TEST_P(PureMoment, SolvesAt256BitsFromTheSolutionAndFromNearbyStarts) {
   }
 }
 
+/// An iterate coiled far beyond the solution (|M| L = 5e7, force 0) is refused as not evaluable
+/// after kWeakForceSteps Taylor steps (once 40 s per evaluation), and one within |M| L ~ 10^3 is
+/// evaluated.
+TEST(WeakForce, AnIterateCoiledTooFarIsRefused) {
+  ProblemSpec spec = scaled_problem(ProblemKind::ClampedPinned, 1.0);
+  test::right<PinnedEnd>(spec).position = Decimal3{0.0, 0.0, 1.0};
+  const BoundaryProblem<double> problem(spec);
+  std::vector<double> r;
+  EXPECT_FALSE(detail::try_residual(problem, {0, 0, 0, 0, 5e7, 0}, r));
+  EXPECT_TRUE(detail::try_residual(problem, {0, 0, 0, 0, 1e3, 0}, r));
+}
+
 INSTANTIATE_TEST_SUITE_P(
     Rods, PureMoment,
     ::testing::Values(PureMomentCase{"half_circle", ProblemKind::ClampedClamped, M_PI, Vec3<double>(0, 1, 0)},

@@ -378,6 +378,9 @@ void validate_rod(const Rod<T>& rod) {
   positive(rod.bending_stiffness, "rod.bending_stiffness");
 }
 
+/// The most Taylor steps of one weak-force state (BoundaryProblem::states).
+inline constexpr long kWeakForceSteps = 50000;
+
 template <class D>
 class BoundaryProblem {
  public:
@@ -400,6 +403,14 @@ class BoundaryProblem {
   const std::vector<std::string>& unknown_names() const {
     return std::visit([](const auto& model) -> const std::vector<std::string>& { return model.unknown_names(); },
                       model_);
+  }
+  /// What each unknown measures (the kind's unknown_dimensions).
+  std::vector<UnknownDimension> unknown_dimensions() const {
+    return std::visit(
+        [](const auto& end) {
+          return std::vector<UnknownDimension>(end.unknown_dimensions.begin(), end.unknown_dimensions.end());
+        },
+        problem_.right);
   }
   /// The problem's start where it names an unknown, else the kind's default (LoadedModel: the
   /// straight-rod estimate of the left-end moment; the others: a tension 1/L^2 along the chord).
@@ -543,7 +554,11 @@ std::vector<RodIvpState<S>> BoundaryProblem<D>::states(const S* x, const std::ve
     const S F = sqrt(force.squaredNorm()), across = sqrt(force.cross(cast<S>(rod_.d3)).squaredNorm());
     if (weak_force_regime(F, S(sqrt(moment.squaredNorm())), cast<S>(rod_.length)) || across * 1000 <= F) {
       const RodIvpState<S> left{cast<S>(rod_.position), cast<S>(rod_.d1), cast<S>(rod_.d2), cast<S>(rod_.d3), moment};
-      TaylorIvp<S> ivp(force, cast<S>(rod_.twist_ratio));
+      // At most kWeakForceSteps steps (about 5 |M| L are needed, |M| L <~ 10^4): an iterate coiled
+      // further is refused (not evaluable) instead of costing seconds per evaluation.
+      TaylorOptions options;
+      options.max_steps = kWeakForceSteps;
+      TaylorIvp<S> ivp(force, cast<S>(rod_.twist_ratio), options);
       return ivp.integrate(left, s);
     }
   }

@@ -69,6 +69,10 @@ struct Clamp {
 
 enum class ProblemKind { ClampedLoaded, ClampedPosition, ClampedPinned, ClampedClamped };
 
+/// What an unknown measures (scaled units): a curvature or moment (1/length), a force
+/// (1/length^2), or an angle (radians). Sets the scale its estimated digits are relative to.
+enum class UnknownDimension { Curvature, Force, Angle };
+
 // --- the four kinds: right-end data, file fields (paths), unknowns and sizes ---
 // `fields` lists the file path of each member of tie(), in order.
 
@@ -83,6 +87,8 @@ struct LoadedEnd {
     static const std::vector<std::string> regular{"M3", "P"}, curvatures{"kappa1", "kappa2"};
     return degenerate ? curvatures : regular;
   }
+  static constexpr std::array<UnknownDimension, 2> unknown_dimensions{UnknownDimension::Curvature,
+                                                                     UnknownDimension::Curvature};
   static constexpr std::array<const char*, 2> fields{"right.force", "right.moment"};
   Vector3<N> force{}, moment{};
   auto tie() { return std::tie(force, moment); }
@@ -99,12 +105,19 @@ struct PositionEnd {
     static const std::vector<std::string> names{"Mz", "M3", "beta0", "P"};
     return names;
   }
+  static constexpr std::array<UnknownDimension, 4> unknown_dimensions{
+      UnknownDimension::Curvature, UnknownDimension::Curvature, UnknownDimension::Angle, UnknownDimension::Curvature};
   static constexpr std::array<const char*, 2> fields{"right.position", "tension"};
   Vector3<N> position{};
   N tension{};
   auto tie() { return std::tie(position, tension); }
   auto tie() const { return std::tie(position, tension); }
 };
+
+/// Force, force, force, moment, moment, moment.
+inline constexpr std::array<UnknownDimension, 6> kLeftLoadDimensions{
+    UnknownDimension::Force,     UnknownDimension::Force,     UnknownDimension::Force,
+    UnknownDimension::Curvature, UnknownDimension::Curvature, UnknownDimension::Curvature};
 
 /// The unknowns of the kinds solved for the internal force and moment at the left end.
 inline const std::vector<std::string>& left_load_names() {
@@ -119,6 +132,7 @@ struct PinnedEnd {
   static constexpr const char* name = "clamped-pinned";
   static constexpr int num_unknowns = 6, num_residuals = 6;
   static const std::vector<std::string>& unknown_names(bool = false) { return left_load_names(); }
+  static constexpr std::array<UnknownDimension, 6> unknown_dimensions = kLeftLoadDimensions;
   static constexpr std::array<const char*, 1> fields{"right.position"};
   Vector3<N> position{};
   auto tie() { return std::tie(position); }
@@ -132,6 +146,7 @@ struct ClampedEnd {
   static constexpr const char* name = "clamped-clamped";
   static constexpr int num_unknowns = 6, num_residuals = 9;
   static const std::vector<std::string>& unknown_names(bool = false) { return left_load_names(); }
+  static constexpr std::array<UnknownDimension, 6> unknown_dimensions = kLeftLoadDimensions;
   static constexpr std::array<const char*, 3> fields{"right.position", "right.d1", "right.d2"};
   Vector3<N> position{}, d1{}, d2{};
   auto tie() { return std::tie(position, d1, d2); }

@@ -26,7 +26,7 @@ namespace kirchhoff {
 enum class SolveStatus {
   Converged,     ///< residual_norm <= tolerance
   NotConverged,  ///< the stages ran, the residual stayed above the tolerance
-  Failed,        ///< no stage could evaluate the problem (bad start, degenerate geometry)
+  Failed,        ///< the residual cannot be evaluated at the result (bad start, divergence, degenerate geometry)
 };
 std::string to_string(SolveStatus status);
 
@@ -119,6 +119,29 @@ template <class T>
 bool try_residual(const BoundaryProblem<T>& problem, const std::vector<T>& x, std::vector<T>& r) {
   r.assign(problem.num_residuals(), T(0));
   return evaluates([&](T* out) { problem.template residual<T>(x.data(), out); }, r.data(), problem.num_residuals());
+}
+
+/// Central-difference Jacobian in T: step eps^(1/3) max(1, |x_j|), error O(eps^(2/3)).
+template <class T>
+bool jacobian(const BoundaryProblem<T>& problem, const std::vector<T>& x, Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>& J, int& evaluations) {
+  using std::abs;
+  using std::cbrt;
+  const int m = problem.num_residuals(), n = problem.num_unknowns();
+  J.resize(m, n);
+  const T h0 = cbrt(ScalarTraits<T>::epsilon());
+  std::vector<T> xp = x, rp, rm;
+  for (int j = 0; j < n; ++j) {
+    const T h = h0 * std::max<T>(T(1), abs(x[j]));
+    xp[j] = x[j] + h;
+    const bool ok_p = try_residual(problem, xp, rp);
+    xp[j] = x[j] - h;
+    const bool ok_m = try_residual(problem, xp, rm);
+    xp[j] = x[j];
+    evaluations += 2;
+    if (!ok_p || !ok_m) return false;
+    for (int i = 0; i < m; ++i) J(i, j) = (rp[i] - rm[i]) / (2 * h);
+  }
+  return true;
 }
 
 template <class T>

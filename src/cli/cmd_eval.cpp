@@ -9,6 +9,7 @@
 #include "cli/commands.hpp"
 #include "io/problem_io.hpp"
 #include "io/result_json.hpp"
+#include "kirchhoff/accuracy.hpp"
 #include "kirchhoff/closed_form.hpp"
 
 namespace kirchhoff::cli {
@@ -51,9 +52,11 @@ void print_eval_table(std::ostream& out, const nlohmann::ordered_json& result) {
   for (const nlohmann::ordered_json& point : result["points"]) {
     out << "\ns     " << format_number(point["s"]) << '\n';
     for (const char* key : {"z", "alpha", "beta", "gamma"})
-      out << "  " << key << std::string(6 - std::string(key).size(), ' ') << format_number(point[key]) << '\n';
+      out << "  " << key << std::string(6 - std::string(key).size(), ' ') << format_number(point[key]) << "   ("
+          << point["estimated_digits"][key].get<double>() << " digits)\n";
     for (const char* key : {"kappa", "d1", "d2", "d3", "M", "R"})
-      out << "  " << key << std::string(6 - std::string(key).size(), ' ') << format_vector(point[key]) << '\n';
+      out << "  " << key << std::string(6 - std::string(key).size(), ' ') << format_vector(point[key]) << "   ("
+          << point["estimated_digits"][key].get<double>() << " digits)\n";
   }
 }
 
@@ -65,11 +68,25 @@ int run_eval(const EvalOptions& options) {
     std::vector<T> s;
     s.reserve(spec.s.size());
     for (const Decimal& value : spec.s) s.push_back(to_scalar<T>(value));
-    const nlohmann::ordered_json result = io::eval_result_json(rod.states(s), bits);
-    if (options.json)
+    const std::vector<RodState<T>> states = rod.states(s);
+    // The digits each output holds: against the closed form at reference_bits from the file's
+    // decimal inputs (accuracy.hpp).
+    std::vector<StateDigits> digits;
+    {
+      MpfrPrecisionGuard reference_precision(reference_bits(bits));
+      const ClosedFormRod<Mpfr> reference = make_rod<Mpfr>(spec);
+      std::vector<Mpfr> s_reference;
+      for (const Decimal& value : spec.s) s_reference.push_back(to_scalar<Mpfr>(value));
+      const std::vector<RodState<Mpfr>> exact = reference.states(s_reference);
+      for (std::size_t i = 0; i < states.size(); ++i) digits.push_back(state_digits(states[i], exact[i], bits));
+    }
+    const nlohmann::ordered_json result = io::eval_result_json(states, digits, bits);
+    if (options.json) {
       io::print_json(std::cout, result);
-    else
+    } else {
       print_eval_table(std::cout, result);
+      for (const auto& warning : result["warnings"]) std::cout << "warning: " << warning.get<std::string>() << '\n';
+    }
     return int{kExitSuccess};
   });
 }

@@ -1,6 +1,7 @@
 // Result documents that do not depend on the scalar type, and printing.
 #include "io/result_json.hpp"
 
+#include <cstdio>
 #include <ostream>
 
 namespace kirchhoff::io {
@@ -19,6 +20,17 @@ nlohmann::ordered_json bench_result_json(const std::vector<BenchmarkMedian>& med
         {{"name", median.name}, {"median_ns", median.median_ns}, {"repetitions", median.repetitions}});
   }
   return {{"benchmarks", benchmarks}};
+}
+
+void add_few_digits_warnings(nlohmann::ordered_json& warnings, const std::vector<std::pair<std::string, double>>& digits,
+                             int bits) {
+  for (const auto& [quantity, d] : digits) {
+    if (d >= kFewDigits) continue;
+    char line[160];
+    std::snprintf(line, sizeof line, "%s: %.1f estimated digits at %d bits (below %.0f)", quantity.c_str(), d, bits,
+                  kFewDigits);
+    warnings.push_back(line);
+  }
 }
 
 void print_json(std::ostream& out, const nlohmann::ordered_json& document) {

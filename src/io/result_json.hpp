@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "kirchhoff/accuracy.hpp"
 #include "kirchhoff/closed_form.hpp"
 #include "kirchhoff/decimal.hpp"
 #include "kirchhoff/scalar.hpp"
@@ -77,9 +78,18 @@ void add_reported_quantities(nlohmann::ordered_json& result, int bits, Quantitie
   if (has_decimal_part(bits)) result["decimal"] = quantities(NumberForm::Decimal);
 }
 
-/// The result of `kirchhoff eval`: {"status": "ok", "precision_bits", "points": [...]} (+ "decimal").
+/// Digits rounded to 0.1 for the result files.
+inline double rounded_digits(double digits) { return std::round(digits * 10) / 10; }
+
+/// "<quantity>: <d> estimated digits at <bits> bits (below 6)" for each quantity below kFewDigits.
+void add_few_digits_warnings(nlohmann::ordered_json& warnings, const std::vector<std::pair<std::string, double>>& digits,
+                             int bits);
+
+/// The result of `kirchhoff eval`: {"status": "ok", "precision_bits", "points": [...], "warnings"}
+/// (+ "decimal"); each point carries "estimated_digits" (accuracy.hpp), one per state quantity.
 template <class T>
-nlohmann::ordered_json eval_result_json(const std::vector<RodState<T>>& states, int bits) {
+nlohmann::ordered_json eval_result_json(const std::vector<RodState<T>>& states, const std::vector<StateDigits>& digits,
+                                        int bits) {
   nlohmann::ordered_json result{{"status", "ok"}, {"precision_bits", bits}};
   add_reported_quantities(result, bits, [&](NumberForm form) {
     nlohmann::ordered_json points = nlohmann::ordered_json::array();
@@ -87,6 +97,18 @@ nlohmann::ordered_json eval_result_json(const std::vector<RodState<T>>& states, 
       points.push_back(state_json(states[i], form, "points[" + std::to_string(i) + "]"));
     return nlohmann::ordered_json{{"points", points}};
   });
+  nlohmann::ordered_json warnings = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < states.size() && i < digits.size(); ++i) {
+    nlohmann::ordered_json estimated = nlohmann::ordered_json::object();
+    std::vector<std::pair<std::string, double>> named;
+    for (const auto& [name, d] : digits[i].named()) {
+      estimated[name] = rounded_digits(d);
+      named.emplace_back("points[" + std::to_string(i) + "]." + name, d);
+    }
+    result["points"][i]["estimated_digits"] = estimated;
+    add_few_digits_warnings(warnings, named, bits);
+  }
+  result["warnings"] = warnings;
   return result;
 }
 

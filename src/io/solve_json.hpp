@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/result_json.hpp"
+#include "kirchhoff/accuracy.hpp"
 #include "kirchhoff/boundary.hpp"
 #include "kirchhoff/solver.hpp"
 
@@ -52,7 +53,7 @@ inline nlohmann::ordered_json stages_json(const std::vector<StageSummary>& stage
 /// `samples` > 0 adds samples + 1 equally spaced centreline points in the global frame.
 template <class T>
 nlohmann::ordered_json solve_result_json(const BoundaryProblem<T>& problem, const SolveSummary<T>& summary,
-                                         int bits, int samples) {
+                                         const SolveDigits& digits, int bits, int samples) {
   nlohmann::ordered_json result{{"status", to_string(summary.status)},
                                 {"kind", to_string(summary.kind)},
                                 {"precision_bits", bits}};
@@ -106,6 +107,33 @@ nlohmann::ordered_json solve_result_json(const BoundaryProblem<T>& problem, cons
   if (problem.frame_adjustment() > kFrameAdjustmentWarning)
     warnings.push_back("frames adjusted to the nearest rotation by " + Decimal(problem.frame_adjustment()).text +
                        " (above 1e-15)");
+  // Estimated digits (accuracy.hpp): each unknown by name, the integrals, the ends.
+  std::vector<std::pair<std::string, double>> named;
+  nlohmann::ordered_json estimated = nlohmann::ordered_json::object();
+  for (std::size_t i = 0; i < summary.unknown_names.size() && i < digits.unknowns.size(); ++i) {
+    estimated[summary.unknown_names[i]] = rounded_digits(digits.unknowns[i]);
+    named.emplace_back("unknowns." + summary.unknown_names[i], digits.unknowns[i]);
+  }
+  estimated["integrals"] = {{"F", rounded_digits(digits.F)},
+                            {"Mz", rounded_digits(digits.Mz)},
+                            {"M3", rounded_digits(digits.M3)},
+                            {"H", rounded_digits(digits.H)}};
+  nlohmann::ordered_json ends_digits = nlohmann::ordered_json::object();
+  for (const auto& [side, end] : {std::pair{"left", digits.left}, std::pair{"right", digits.right}}) {
+    const std::vector<std::pair<std::string, double>> quantities{
+        {"position", end.position}, {"d1", end.d1}, {"d2", end.d2}, {"force", end.force}, {"moment", end.moment}};
+    for (const auto& [name, d] : quantities) {
+      ends_digits[side][name] = rounded_digits(d);
+      named.emplace_back(std::string("ends.") + side + "." + name, d);
+    }
+  }
+  estimated["ends"] = ends_digits;
+  result["estimated_digits"] = estimated;
+  if (!digits.evaluable)
+    warnings.push_back("no digit estimate: the residual cannot be evaluated at the result at " +
+                       std::to_string(reference_bits(bits)) + " bits");
+  else
+    add_few_digits_warnings(warnings, named, bits);
   result["warnings"] = warnings;
   return result;
 }
