@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_package(Threads REQUIRED)
 include(GoogleTest)
 
 # Test oracle: Arb (rigorous balls) for elliptic integrals and functions.
@@ -31,6 +32,8 @@ kirchhoff_add_test(test_closed_form LABEL unit SOURCES test_closed_form.cpp)
 kirchhoff_add_test(test_solver LABEL unit SOURCES test_solver.cpp)
 kirchhoff_add_test(test_turning_points LABEL mpfr SOURCES test_turning_points.cpp)
 kirchhoff_add_test(test_separatrix LABEL mpfr SOURCES test_separatrix.cpp)
+kirchhoff_add_test(test_precision_threads LABEL mpfr SOURCES test_precision_threads.cpp)
+target_link_libraries(test_precision_threads PRIVATE Threads::Threads)
 kirchhoff_add_test(test_weak_force LABEL unit SOURCES test_weak_force.cpp)
 kirchhoff_add_test(test_reference_table LABEL unit SOURCES test_reference_table.cpp)
 target_compile_definitions(test_reference_table PRIVATE KIRCHHOFF_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

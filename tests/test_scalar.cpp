@@ -6,15 +6,15 @@ namespace kirchhoff {
 namespace {
 
 TEST(ScalarTraits, MpfrPrecisionGuardSetsAndRestoresPrecision) {
-  const unsigned before = Mpfr::default_precision();
+  const int before = mpfr_working_bits();
   {
     MpfrPrecisionGuard guard(256);
-    EXPECT_GE(ScalarTraits<Mpfr>::bits(), 256);
+    EXPECT_EQ(ScalarTraits<Mpfr>::bits(), 256);
     const Mpfr eps = ScalarTraits<Mpfr>::epsilon();
     EXPECT_LT(eps, Mpfr("1e-76"));
     EXPECT_GT(eps, Mpfr("1e-79"));
   }
-  EXPECT_EQ(Mpfr::default_precision(), before);
+  EXPECT_EQ(mpfr_working_bits(), before);
 }
 
 TEST(ScalarTraits, JetValuePart) {

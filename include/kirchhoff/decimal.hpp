@@ -4,12 +4,13 @@
 ///
 /// to_scalar<T>: double and long double are read from the text with std::from_chars (correctly
 /// rounded, independent of the locale); Binary128 through quadmath's strtoflt128; Mpfr through
-/// mpfr_set_str at the current default precision (set it first, e.g. with MpfrPrecisionGuard);
+/// mpfr_set_str at the thread's working precision (set it first, e.g. with MpfrPrecisionGuard);
 /// ceres::Jet gets the double value with a zero derivative part. A Decimal without text (built
 /// from a double) converts from its double value.
 ///
 /// to_decimal_string<T>: double, long double: the shortest text that reads back exactly;
-/// Binary128: 36 significant digits (max_digits10); Mpfr: digits10 of the number's precision + 2.
+/// Binary128: 36 significant digits (max_digits10); Mpfr: 1 + ceil(p log10 2) significant digits
+/// for the number's precision p (mpfr_get_str_ndigits: enough to read back exactly).
 
 #include <array>
 #include <charconv>
@@ -76,7 +77,8 @@ std::string to_decimal_string(const T& x) {
     // In scientific format Boost counts the digits after the point.
     return x.str(std::numeric_limits<Binary128>::max_digits10 - 1, std::ios_base::scientific);
   } else if constexpr (std::is_same_v<T, Mpfr>) {
-    return x.str(static_cast<std::streamsize>(x.precision()) + 1, std::ios_base::scientific);
+    const auto digits = mpfr_get_str_ndigits(10, mpfr_get_prec(x.backend().data()));
+    return x.str(static_cast<std::streamsize>(digits) - 1, std::ios_base::scientific);
   } else {
     return x.str();
   }

@@ -111,9 +111,9 @@ RodInvariants<T> rod_invariants(const RodIvpState<T>& y, const Vec3<T>& F, const
 
 namespace detail {
 
-// Arithmetic that writes into its first argument at that argument's precision. For Mpfr, Boost's
-// operators would give results at the default precision; the Taylor integrator works at the
-// default precision plus guard bits without changing the (process-wide) default.
+// Arithmetic that writes into its first argument at that argument's precision. For Mpfr, the
+// operators (also +=) give results at the thread's working precision; the Taylor integrator
+// works at the working precision plus guard bits without changing the working precision.
 
 /// Sets x's precision to `bits` (Mpfr only; rounds the value), a no-op for other types.
 template <class T>
@@ -182,6 +182,15 @@ inline void quotient(T& out, const T& a, const T& b) {
     out = a / b;
 }
 
+/// x += d at x's precision.
+template <class T>
+inline void increase(T& x, const T& d) {
+  if constexpr (std::is_same_v<T, Mpfr>)
+    mpfr_add(x.backend().data(), x.backend().data(), d.backend().data(), MPFR_RNDN);
+  else
+    x += d;
+}
+
 /// out = a - b.
 template <class T>
 inline void difference(T& out, const T& a, const T& b) {
@@ -221,8 +230,8 @@ struct TaylorOptions {
   /// rho the radius of convergence estimated from the last two coefficients, so that the
   /// truncation error per step is about eps_w |y|.
   int order = 0;
-  /// Mpfr only: the integration runs at the default precision plus this many bits and rounds the
-  /// results to the default precision, so that the error accumulated over many steps (~1000 eps
+  /// Mpfr only: the integration runs at the working precision plus this many bits and rounds the
+  /// results to the working precision, so that the error accumulated over many steps (~1000 eps
   /// at 0 guard bits, L = 100) stays below the final rounding. Ignored for other types.
   int guard_bits = 16;
   /// The integration throws std::runtime_error after this many steps.
@@ -243,8 +252,8 @@ struct TaylorStats {
 /// Accuracy (tests/test_ivp.cpp; relative per vector, R against max(1, |R|)): Mpfr with the
 /// default guard bits about 1 eps (the final rounding) for |M|, |F| ~ 1 and L up to 100;
 /// double (no guard bits) 10..50 eps at L = 10, up to ~2000 eps at L = 100.
-/// Mpfr: results carry the default precision at the call of integrate(); inputs of another
-/// precision are rounded to the working precision. Does not change the default precision.
+/// Mpfr: results carry the working precision at the call of integrate(); inputs of another
+/// precision are rounded to the working precision. Does not change the working precision.
 template <class T>
 class TaylorIvp {
  public:
@@ -298,7 +307,7 @@ class TaylorIvp {
     detail::assign_rounded(c[0], y0);
     RodIvpState<T> y = c[0];  // scratch at the working precision
 
-    // h needs no accuracy (the step is whatever number h is): the default precision will do.
+    // h needs no accuracy (the step is whatever number h is): the working precision will do.
     const T log_eps_over_n = T((1 - bits) * std::log(2.0)) / n;
     T s(0), delta(0), h;
     detail::set_precision(s, bits);
@@ -325,7 +334,7 @@ class TaylorIvp {
       if (next == s_out.size()) break;
       evaluate(c, h, y);
       detail::assign_rounded(c[0], y);
-      s += h;
+      detail::increase(s, h);
     }
     return out;
   }
@@ -420,7 +429,7 @@ class TaylorIvp {
   /// h_round = min over k >= 1 of (2 scale/|c_k|)^(1/k), so that no term |c_k| h^k of the sum
   /// exceeds 2 scale (rounding error ~ eps scale even where the series converges fast, F = 0).
   /// scale = max(1, |c_0|) over d_i and M (R's own size does not limit the step). Infinite when
-  /// the series terminates. Computed at the default precision.
+  /// the series terminates. Computed at the working precision.
   static T step_size(const std::vector<RodIvpState<T>>& c, const T& log_eps_over_n) {
     using std::exp;
     using std::log;

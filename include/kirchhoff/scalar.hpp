@@ -5,11 +5,14 @@
 ///   double, long double, Binary128, Mpfr (run-time precision) and ceres::Jet<double, N>.
 /// Tolerances come from `ScalarTraits<T>` static functions (never constexpr members), so that an
 /// MPFR number set to any precision at run time gets tolerances of that precision.
+/// Mpfr's precision is per thread, in bits: MpfrPrecisionGuard sets it for the calling thread,
+/// every new number and every result is at it, copies keep theirs (detail/mpfr_backend.hpp).
 /// Call math unqualified after `using std::sqrt;` so that argument-dependent lookup finds the
 /// overloads of Boost.Multiprecision and Ceres.
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -18,17 +21,18 @@
 #include <Eigen/Geometry>
 #include <boost/math/constants/constants.hpp>
 #include <boost/multiprecision/float128.hpp>
-#include <boost/multiprecision/mpfr.hpp>
-#include <boost/multiprecision/eigen.hpp>  // Eigen::NumTraits for Mpfr and Binary128
+#include <boost/multiprecision/eigen.hpp>  // Eigen::NumTraits for Binary128
 #include <ceres/jet.h>
+
+#include "kirchhoff/detail/mpfr_backend.hpp"
 
 namespace kirchhoff {
 
 /// IEEE binary128 (113-bit significand), through libquadmath.
 using Binary128 = boost::multiprecision::float128;
-/// MPFR at a run-time precision, without expression templates (so `auto` is safe).
-using Mpfr = boost::multiprecision::number<boost::multiprecision::mpfr_float_backend<0>,
-                                           boost::multiprecision::et_off>;
+/// MPFR at the calling thread's working precision in bits (MpfrPrecisionGuard), without
+/// expression templates (so `auto` is safe). See detail/mpfr_backend.hpp for the rules.
+using Mpfr = boost::multiprecision::number<detail::MpfrBackend, boost::multiprecision::et_off>;
 
 template <class T>
 using Vec3 = Eigen::Matrix<T, 3, 1>;
@@ -86,15 +90,20 @@ struct ScalarTraits {
   static int bits() { return std::numeric_limits<T>::digits; }
 };
 
+/// Mpfr: everything at the calling thread's working precision.
 template <>
 struct ScalarTraits<Mpfr> {
+  /// 2^(1 - bits()), exactly.
   static Mpfr epsilon() { return std::numeric_limits<Mpfr>::epsilon(); }
-  static Mpfr pi() { return boost::math::constants::pi<Mpfr>(); }
-  static double to_double(const Mpfr& x) { return x.convert_to<double>(); }
-  /// Boost sets the precision of new numbers from decimal digits: this is the bit count it gives.
-  static int bits() {
-    return static_cast<int>(boost::multiprecision::detail::digits10_2_2(Mpfr::default_precision()));
+  /// mpfr_const_pi (cached by MPFR per thread and precision).
+  static Mpfr pi() {
+    Mpfr r;
+    mpfr_const_pi(r.backend().data(), MPFR_RNDN);
+    return r;
   }
+  static double to_double(const Mpfr& x) { return mpfr_get_d(x.backend().data(), MPFR_RNDN); }
+  /// The working precision, exactly as set by MpfrPrecisionGuard.
+  static int bits() { return mpfr_working_bits(); }
 };
 
 template <>
@@ -137,14 +146,15 @@ bool is_finite(const T& x) {
   return std::isfinite(to_double(x)) ;
 }
 
-/// x rounded to the working precision: for Mpfr the current default precision (Boost 1.74 gives
-/// the result of an operation the largest precision of its operands, so an input of another
-/// precision would silently change the precision of everything computed from it); the
+/// x rounded to the working precision: for Mpfr the calling thread's (a copy keeps the source's
+/// precision, and a number kept at another precision stays so until it is computed with); the
 /// identity for every other scalar.
 template <class T>
 T at_working_precision(const T& x) {
   if constexpr (std::is_same_v<T, Mpfr>) {
-    return Mpfr(x, Mpfr::default_precision());
+    Mpfr r;
+    mpfr_set(r.backend().data(), x.backend().data(), MPFR_RNDN);
+    return r;
   } else {
     return x;
   }
@@ -164,27 +174,23 @@ std::pair<T, T> sincos(const T& x) {
   }
 }
 
-/// Sets the working precision of Mpfr (default for new numbers) for the life of this object.
-/// Boost 1.74 keeps the default precision in one process-wide static: set it before threads start.
+/// Sets the calling thread's Mpfr working precision to exactly `bits` for the life of this
+/// object (other threads keep theirs; a new thread starts at kMpfrDefaultBits = 53), and
+/// restores the previous one. Throws std::invalid_argument outside [MPFR_PREC_MIN, MPFR_PREC_MAX].
+/// Create and destroy it in the same thread (a local variable).
 class MpfrPrecisionGuard {
  public:
-  explicit MpfrPrecisionGuard(int bits) : saved_digits10_(Mpfr::default_precision()) {
-    Mpfr::default_precision(digits10_for_bits(bits));
+  explicit MpfrPrecisionGuard(int bits) : saved_bits_(detail::mpfr_thread_precision()) {
+    if (bits < MPFR_PREC_MIN || static_cast<long long>(bits) > static_cast<long long>(MPFR_PREC_MAX))
+      throw std::invalid_argument("MpfrPrecisionGuard: precision " + std::to_string(bits) + " bits is out of range");
+    detail::mpfr_thread_precision() = bits;
   }
-  ~MpfrPrecisionGuard() { Mpfr::default_precision(saved_digits10_); }
+  ~MpfrPrecisionGuard() { detail::mpfr_thread_precision() = saved_bits_; }
   MpfrPrecisionGuard(const MpfrPrecisionGuard&) = delete;
   MpfrPrecisionGuard& operator=(const MpfrPrecisionGuard&) = delete;
 
-  /// Boost stores precision in decimal digits; this is the smallest digits10 whose bit count
-  /// (Boost's conversion) is at least `bits`.
-  static unsigned digits10_for_bits(int bits) {
-    unsigned d = 1;
-    while (boost::multiprecision::detail::digits10_2_2(d) < static_cast<unsigned>(bits)) ++d;
-    return d;
-  }
-
  private:
-  unsigned saved_digits10_;
+  mpfr_prec_t saved_bits_;
 };
 
 }  // namespace kirchhoff

@@ -1,0 +1,705 @@
+#pragma once
+/// A Boost.Multiprecision backend over MPFR whose precision is a property of the calling thread,
+/// in bits (kirchhoff::Mpfr is `number<detail::MpfrBackend, et_off>`, see scalar.hpp).
+///
+/// Boost 1.74's mpfr_float_backend<0> keeps its default precision in one process-wide static in
+/// decimal digits and gives a result the largest precision of its operands. Here:
+///   - Each thread has a working precision in bits (exactly; any value from MPFR_PREC_MIN to
+///     MPFR_PREC_MAX), `kMpfrDefaultBits` = 53 in a thread that never set one. It is set for the
+///     calling thread only by kirchhoff::MpfrPrecisionGuard (scalar.hpp) and read by
+///     kirchhoff::mpfr_working_bits().
+///   - Every new number is at the calling thread's working precision: default (zero), from an
+///     integer, double, long double or decimal text (mpfr_set_str, correctly rounded), and every
+///     result of arithmetic, of a comparison-free function (sqrt, sin, pow, floor, ...) and of a
+///     compound assignment (x += y rounds x + y to the working precision), whatever the precision
+///     of the operands: no result takes the larger precision of its operands.
+///   - Copies and moves keep the source's precision (construction and assignment alike), so a
+///     number made at another precision stays what it is until it is computed with;
+///     kirchhoff::at_working_precision rounds it to the working precision.
+///   - Operands of an int, long or double type enter the MPFR operation exactly (mpfr_add_si,
+///     mpfr_mul_d, ...), so `x * 0.1` is the correctly rounded product with the double 0.1.
+///   - x.backend().data() is the mpfr_t: MPFR functions may be called on it directly (they write
+///     at the destination's own precision, MPFR's rule).
+/// MPFR's own state (exponent range, flags, the caches of mpfr_const_pi and friends) is per
+/// thread in Debian's build (mpfr_buildopt_tls_p()), so threads at different precisions do not
+/// share anything mutable.
+///
+/// Also here: std::numeric_limits (Boost's shape for variable precision: is_specialized false,
+/// digits INT_MAX; epsilon() at the working precision), Eigen::NumTraits, Boost.Math's
+/// tools::digits / epsilon / max_value / min_value and constants pi, ln_two at the working
+/// precision, and the C99 functions (cbrt, log1p, expm1, asinh, acosh, atanh, erf, erfc, tgamma,
+/// lgamma, copysign, hypot) by MPFR instead of Boost's generic series.
+
+#include <cfloat>
+#include <climits>
+#include <cstdint>  // before mpfr.h: mpfr_get_sj / mpfr_set_sj
+#include <ios>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include <mpfr.h>
+
+#include <Eigen/Core>
+#include <boost/math/constants/constants.hpp>
+#include <boost/math/tools/precision.hpp>
+#include <boost/mpl/list.hpp>
+#include <boost/multiprecision/eigen.hpp>
+#include <boost/multiprecision/number.hpp>
+
+namespace kirchhoff {
+
+/// Working precision of a thread that never set one (that of double).
+inline constexpr int kMpfrDefaultBits = 53;
+
+namespace detail {
+
+/// The calling thread's working precision in bits (the storage behind MpfrPrecisionGuard).
+inline mpfr_prec_t& mpfr_thread_precision() noexcept {
+  thread_local mpfr_prec_t bits = kMpfrDefaultBits;
+  return bits;
+}
+
+/// An MPFR number whose new values take the calling thread's working precision (file comment).
+class MpfrBackend {
+ public:
+  using signed_types = boost::mpl::list<long, long long>;
+  using unsigned_types = boost::mpl::list<unsigned long, unsigned long long>;
+  using float_types = boost::mpl::list<double, long double>;
+  using exponent_type = long;
+
+  /// Zero at the working precision.
+  MpfrBackend() {
+    init(mpfr_thread_precision());
+    mpfr_set_zero(m_data, 1);
+  }
+  /// Same value and precision as o.
+  MpfrBackend(const MpfrBackend& o) {
+    if (o.empty()) {
+      init(mpfr_thread_precision());
+      mpfr_set_zero(m_data, 1);
+      return;
+    }
+    init(mpfr_get_prec(o.m_data));
+    mpfr_set(m_data, o.m_data, MPFR_RNDN);
+  }
+  /// Takes o's value and precision; o is left empty (only destruction and assignment are valid).
+  MpfrBackend(MpfrBackend&& o) noexcept {
+    m_data[0] = o.m_data[0];
+    o.m_data[0]._mpfr_d = nullptr;
+  }
+  // New numbers from values, at the working precision (implicit, as Boost's converting
+  // constructors are: `Mpfr x = 2;`).
+  MpfrBackend(long i) { init(mpfr_thread_precision()), mpfr_set_si(m_data, i, MPFR_RNDN); }
+  MpfrBackend(unsigned long i) { init(mpfr_thread_precision()), mpfr_set_ui(m_data, i, MPFR_RNDN); }
+  MpfrBackend(long long i) { init(mpfr_thread_precision()), set(i); }
+  MpfrBackend(unsigned long long i) { init(mpfr_thread_precision()), set(i); }
+  MpfrBackend(double d) { init(mpfr_thread_precision()), mpfr_set_d(m_data, d, MPFR_RNDN); }
+  MpfrBackend(long double d) { init(mpfr_thread_precision()), mpfr_set_ld(m_data, d, MPFR_RNDN); }
+  /// Decimal (or MPFR-syntax) text, correctly rounded; throws std::runtime_error if not a number.
+  MpfrBackend(const char* s) { init(mpfr_thread_precision()), set(s); }
+
+  ~MpfrBackend() {
+    if (!empty()) mpfr_clear(m_data);
+  }
+
+  /// Takes o's value and precision.
+  MpfrBackend& operator=(const MpfrBackend& o) {
+    if (this == &o) return *this;
+    const mpfr_prec_t p = o.empty() ? mpfr_thread_precision() : mpfr_get_prec(o.m_data);
+    if (empty())
+      init(p);
+    else if (mpfr_get_prec(m_data) != p)
+      mpfr_set_prec(m_data, p);  // reallocates only to grow
+    if (o.empty())
+      mpfr_set_zero(m_data, 1);
+    else
+      mpfr_set(m_data, o.m_data, MPFR_RNDN);
+    return *this;
+  }
+  MpfrBackend& operator=(MpfrBackend&& o) noexcept {
+    swap(o);
+    return *this;
+  }
+  // Assignments of values give the working precision (a new value, as in construction).
+  MpfrBackend& operator=(long i) { return reset(), mpfr_set_si(m_data, i, MPFR_RNDN), *this; }
+  MpfrBackend& operator=(unsigned long i) { return reset(), mpfr_set_ui(m_data, i, MPFR_RNDN), *this; }
+  MpfrBackend& operator=(long long i) { return reset(), set(i), *this; }
+  MpfrBackend& operator=(unsigned long long i) { return reset(), set(i), *this; }
+  MpfrBackend& operator=(double d) { return reset(), mpfr_set_d(m_data, d, MPFR_RNDN), *this; }
+  MpfrBackend& operator=(long double d) { return reset(), mpfr_set_ld(m_data, d, MPFR_RNDN), *this; }
+  MpfrBackend& operator=(const char* s) { return reset(), set(s), *this; }
+
+  void swap(MpfrBackend& o) noexcept { std::swap(m_data[0], o.m_data[0]); }
+
+  /// Boost's formatting: `digits` significant digits (0: as many as the precision needs), or
+  /// digits after the point with std::ios_base::fixed or scientific.
+  std::string str(std::streamsize digits, std::ios_base::fmtflags f) const;
+
+  /// -x at the working precision (exact when x has it).
+  void negate();
+
+  int compare(const MpfrBackend& o) const noexcept { return mpfr_cmp(m_data, o.m_data); }
+  int compare(long i) const noexcept { return mpfr_cmp_si(m_data, i); }
+  int compare(unsigned long i) const noexcept { return mpfr_cmp_ui(m_data, i); }
+  int compare(double d) const noexcept { return mpfr_cmp_d(m_data, d); }
+  int compare(long double d) const noexcept { return mpfr_cmp_ld(m_data, d); }
+  template <class V>
+  int compare(const V& v) const {
+    return compare(MpfrBackend::exact(v));
+  }
+
+  mpfr_t& data() noexcept { return m_data; }
+  const mpfr_t& data() const noexcept { return m_data; }
+
+  /// True after a move from this object (no limbs).
+  bool empty() const noexcept { return m_data[0]._mpfr_d == nullptr; }
+
+  /// A number of precision `bits` (value NaN): the destination of a result.
+  static MpfrBackend with_precision(mpfr_prec_t bits) { return MpfrBackend(bits, Uninitialised{}); }
+
+  /// v exactly (a precision that holds it), for the operands of mixed arithmetic.
+  template <class V>
+  static MpfrBackend exact(const V& v) {
+    if constexpr (std::is_floating_point_v<V>) {
+      MpfrBackend r(std::numeric_limits<V>::digits, Uninitialised{});
+      if constexpr (sizeof(V) <= sizeof(double))
+        mpfr_set_d(r.m_data, static_cast<double>(v), MPFR_RNDN);
+      else
+        mpfr_set_ld(r.m_data, static_cast<long double>(v), MPFR_RNDN);
+      return r;
+    } else {
+      static_assert(std::is_integral_v<V>, "MpfrBackend::exact: an arithmetic type");
+      MpfrBackend r(std::numeric_limits<V>::digits + 1, Uninitialised{});
+      r.set(v);
+      return r;
+    }
+  }
+
+ private:
+  struct Uninitialised {};
+  MpfrBackend(mpfr_prec_t bits, Uninitialised) { init(bits); }
+
+  void init(mpfr_prec_t bits) { mpfr_init2(m_data, bits); }
+  /// Makes *this a number at the working precision (its value is overwritten next).
+  void reset() {
+    const mpfr_prec_t p = mpfr_thread_precision();
+    if (empty())
+      init(p);
+    else if (mpfr_get_prec(m_data) != p)
+      mpfr_set_prec(m_data, p);
+  }
+  template <class I>
+  void set(I i) {
+    if constexpr (std::is_signed_v<I>) {
+#ifdef _MPFR_H_HAVE_INTMAX_T
+      mpfr_set_sj(m_data, static_cast<intmax_t>(i), MPFR_RNDN);
+#else
+      static_assert(sizeof(I) <= sizeof(long), "long long wider than long needs mpfr_set_sj");
+      mpfr_set_si(m_data, static_cast<long>(i), MPFR_RNDN);
+#endif
+    } else {
+#ifdef _MPFR_H_HAVE_INTMAX_T
+      mpfr_set_uj(m_data, static_cast<uintmax_t>(i), MPFR_RNDN);
+#else
+      static_assert(sizeof(I) <= sizeof(unsigned long), "long long wider than long needs mpfr_set_uj");
+      mpfr_set_ui(m_data, static_cast<unsigned long>(i), MPFR_RNDN);
+#endif
+    }
+  }
+  void set(const char* s) {
+    if (mpfr_set_str(m_data, s, 10, MPFR_RNDN) != 0)
+      throw std::runtime_error(std::string("Mpfr: \"") + s + "\" is not a number");
+  }
+
+  mpfr_t m_data;
+};
+
+/// r = op(...) rounded to the working precision: op writes into r when r has it (MPFR allows the
+/// destination to be an operand), else into a new number that then replaces r (so an operand
+/// that is r itself is read before r changes).
+template <class Op>
+inline void assign_result(MpfrBackend& r, Op&& op) {
+  const mpfr_prec_t p = mpfr_thread_precision();
+  if (!r.empty() && mpfr_get_prec(r.data()) == p) {
+    op(r.data());
+    return;
+  }
+  MpfrBackend t = MpfrBackend::with_precision(p);
+  op(t.data());
+  r.swap(t);
+}
+
+inline void MpfrBackend::negate() {
+  assign_result(*this, [&](mpfr_ptr out) { mpfr_neg(out, m_data, MPFR_RNDN); });
+}
+
+inline std::string MpfrBackend::str(std::streamsize digits, std::ios_base::fmtflags f) const {
+  // Boost 1.74's mpfr_float_imp::str, on this mpfr_t.
+  const bool scientific = (f & std::ios_base::scientific) == std::ios_base::scientific;
+  const bool fixed = (f & std::ios_base::fixed) == std::ios_base::fixed;
+  const std::streamsize org_digits = digits;
+  if (scientific && digits) ++digits;
+  std::string result;
+  mpfr_exp_t e = 0;
+  if (mpfr_inf_p(m_data)) {
+    if (mpfr_sgn(m_data) < 0) return "-inf";
+    return (f & std::ios_base::showpos) ? "+inf" : "inf";
+  }
+  if (mpfr_nan_p(m_data)) return "nan";
+  if (mpfr_zero_p(m_data)) {
+    e = 0;
+    result = "0";
+  } else {
+    char* ps = mpfr_get_str(nullptr, &e, 10, static_cast<std::size_t>(digits), m_data, MPFR_RNDN);
+    --e;  // the formatter's convention: one digit before the point
+    if (fixed && e != -1) {
+      // Fixed counts digits after the point: ask again for the right number of digits.
+      mpfr_free_str(ps);
+      digits += e + 1;
+      if (digits == 0) {
+        // Every digit, then round to "0" or "1" by hand.
+        ps = mpfr_get_str(nullptr, &e, 10, 0, m_data, MPFR_RNDN);
+        --e;
+        const unsigned offset = *ps == '-' ? 1 : 0;
+        bool round_up = ps[offset] > '5';
+        if (ps[offset] == '5')
+          for (unsigned i = offset + 1; ps[i] != 0; ++i)
+            if (ps[i] != '0') {
+              round_up = true;
+              break;
+            }
+        if (round_up) ++e;
+        ps[offset] = round_up ? '1' : '0';
+        ps[offset + 1] = 0;
+      } else if (digits > 0) {
+        const mpfr_exp_t old_e = e;
+        ps = mpfr_get_str(nullptr, &e, 10, static_cast<std::size_t>(digits), m_data, MPFR_RNDN);
+        --e;
+        if (old_e > e) {
+          // More digits moved the point (99.98 -> 100.0): account for it.
+          mpfr_free_str(ps);
+          digits -= old_e - e;
+          ps = mpfr_get_str(nullptr, &e, 10, static_cast<std::size_t>(digits), m_data, MPFR_RNDN);
+          --e;
+        }
+      } else {
+        ps = mpfr_get_str(nullptr, &e, 10, 1, m_data, MPFR_RNDN);
+        --e;
+        const unsigned offset = *ps == '-' ? 1 : 0;
+        ps[offset] = '0';
+        ps[offset + 1] = 0;
+      }
+    }
+    result = ps ? ps : "0";
+    if (ps) mpfr_free_str(ps);
+  }
+  boost::multiprecision::detail::format_float_string(result, e, org_digits, f, mpfr_zero_p(m_data) != 0);
+  return result;
+}
+
+// ---- The backend's free functions (found by argument-dependent lookup from Boost's frontend).
+// Every result is at the working precision (assign_result).
+
+#define KIRCHHOFF_MPFR_R(expr) assign_result(r, [&](mpfr_ptr out) { expr; })
+
+// Arithmetic, in place (r op= a) and three-operand (r = a op b), with exact int/double operands.
+inline void eval_add(MpfrBackend& r, const MpfrBackend& a) { KIRCHHOFF_MPFR_R(mpfr_add(out, r.data(), a.data(), MPFR_RNDN)); }
+inline void eval_subtract(MpfrBackend& r, const MpfrBackend& a) { KIRCHHOFF_MPFR_R(mpfr_sub(out, r.data(), a.data(), MPFR_RNDN)); }
+inline void eval_multiply(MpfrBackend& r, const MpfrBackend& a) {
+  if (&r == &a)
+    KIRCHHOFF_MPFR_R(mpfr_sqr(out, a.data(), MPFR_RNDN));
+  else
+    KIRCHHOFF_MPFR_R(mpfr_mul(out, r.data(), a.data(), MPFR_RNDN));
+}
+inline void eval_divide(MpfrBackend& r, const MpfrBackend& a) { KIRCHHOFF_MPFR_R(mpfr_div(out, r.data(), a.data(), MPFR_RNDN)); }
+
+inline void eval_add(MpfrBackend& r, const MpfrBackend& a, const MpfrBackend& b) { KIRCHHOFF_MPFR_R(mpfr_add(out, a.data(), b.data(), MPFR_RNDN)); }
+inline void eval_subtract(MpfrBackend& r, const MpfrBackend& a, const MpfrBackend& b) { KIRCHHOFF_MPFR_R(mpfr_sub(out, a.data(), b.data(), MPFR_RNDN)); }
+inline void eval_multiply(MpfrBackend& r, const MpfrBackend& a, const MpfrBackend& b) {
+  if (&a == &b)
+    KIRCHHOFF_MPFR_R(mpfr_sqr(out, a.data(), MPFR_RNDN));
+  else
+    KIRCHHOFF_MPFR_R(mpfr_mul(out, a.data(), b.data(), MPFR_RNDN));
+}
+inline void eval_divide(MpfrBackend& r, const MpfrBackend& a, const MpfrBackend& b) { KIRCHHOFF_MPFR_R(mpfr_div(out, a.data(), b.data(), MPFR_RNDN)); }
+
+inline void eval_add(MpfrBackend& r, long i) { KIRCHHOFF_MPFR_R(mpfr_add_si(out, r.data(), i, MPFR_RNDN)); }
+inline void eval_add(MpfrBackend& r, unsigned long i) { KIRCHHOFF_MPFR_R(mpfr_add_ui(out, r.data(), i, MPFR_RNDN)); }
+inline void eval_add(MpfrBackend& r, double d) { KIRCHHOFF_MPFR_R(mpfr_add_d(out, r.data(), d, MPFR_RNDN)); }
+inline void eval_subtract(MpfrBackend& r, long i) { KIRCHHOFF_MPFR_R(mpfr_sub_si(out, r.data(), i, MPFR_RNDN)); }
+inline void eval_subtract(MpfrBackend& r, unsigned long i) { KIRCHHOFF_MPFR_R(mpfr_sub_ui(out, r.data(), i, MPFR_RNDN)); }
+inline void eval_subtract(MpfrBackend& r, double d) { KIRCHHOFF_MPFR_R(mpfr_sub_d(out, r.data(), d, MPFR_RNDN)); }
+inline void eval_multiply(MpfrBackend& r, long i) { KIRCHHOFF_MPFR_R(mpfr_mul_si(out, r.data(), i, MPFR_RNDN)); }
+inline void eval_multiply(MpfrBackend& r, unsigned long i) { KIRCHHOFF_MPFR_R(mpfr_mul_ui(out, r.data(), i, MPFR_RNDN)); }
+inline void eval_multiply(MpfrBackend& r, double d) { KIRCHHOFF_MPFR_R(mpfr_mul_d(out, r.data(), d, MPFR_RNDN)); }
+inline void eval_divide(MpfrBackend& r, long i) { KIRCHHOFF_MPFR_R(mpfr_div_si(out, r.data(), i, MPFR_RNDN)); }
+inline void eval_divide(MpfrBackend& r, unsigned long i) { KIRCHHOFF_MPFR_R(mpfr_div_ui(out, r.data(), i, MPFR_RNDN)); }
+inline void eval_divide(MpfrBackend& r, double d) { KIRCHHOFF_MPFR_R(mpfr_div_d(out, r.data(), d, MPFR_RNDN)); }
+
+inline void eval_add(MpfrBackend& r, const MpfrBackend& a, long i) { KIRCHHOFF_MPFR_R(mpfr_add_si(out, a.data(), i, MPFR_RNDN)); }
+inline void eval_add(MpfrBackend& r, const MpfrBackend& a, unsigned long i) { KIRCHHOFF_MPFR_R(mpfr_add_ui(out, a.data(), i, MPFR_RNDN)); }
+inline void eval_add(MpfrBackend& r, const MpfrBackend& a, double d) { KIRCHHOFF_MPFR_R(mpfr_add_d(out, a.data(), d, MPFR_RNDN)); }
+inline void eval_add(MpfrBackend& r, long i, const MpfrBackend& a) { KIRCHHOFF_MPFR_R(mpfr_add_si(out, a.data(), i, MPFR_RNDN)); }
+inline void eval_add(MpfrBackend& r, unsigned long i, const MpfrBackend& a) { KIRCHHOFF_MPFR_R(mpfr_add_ui(out, a.data(), i, MPFR_RNDN)); }
+inline void eval_add(MpfrBackend& r, double d, const MpfrBackend& a) { KIRCHHOFF_MPFR_R(mpfr_add_d(out, a.data(), d, MPFR_RNDN)); }
+inline void eval_subtract(MpfrBackend& r, const MpfrBackend& a, long i) { KIRCHHOFF_MPFR_R(mpfr_sub_si(out, a.data(), i, MPFR_RNDN)); }
+inline void eval_subtract(MpfrBackend& r, const MpfrBackend& a, unsigned long i) { KIRCHHOFF_MPFR_R(mpfr_sub_ui(out, a.data(), i, MPFR_RNDN)); }
+inline void eval_subtract(MpfrBackend& r, const MpfrBackend& a, double d) { KIRCHHOFF_MPFR_R(mpfr_sub_d(out, a.data(), d, MPFR_RNDN)); }
+inline void eval_subtract(MpfrBackend& r, long i, const MpfrBackend& a) { KIRCHHOFF_MPFR_R(mpfr_si_sub(out, i, a.data(), MPFR_RNDN)); }
+inline void eval_subtract(MpfrBackend& r, unsigned long i, const MpfrBackend& a) { KIRCHHOFF_MPFR_R(mpfr_ui_sub(out, i, a.data(), MPFR_RNDN)); }
+inline void eval_subtract(MpfrBackend& r, double d, const MpfrBackend& a) { KIRCHHOFF_MPFR_R(mpfr_d_sub(out, d, a.data(), MPFR_RNDN)); }
+inline void eval_multiply(MpfrBackend& r, const MpfrBackend& a, long i) { KIRCHHOFF_MPFR_R(mpfr_mul_si(out, a.data(), i, MPFR_RNDN)); }
+inline void eval_multiply(MpfrBackend& r, const MpfrBackend& a, unsigned long i) { KIRCHHOFF_MPFR_R(mpfr_mul_ui(out, a.data(), i, MPFR_RNDN)); }
+inline void eval_multiply(MpfrBackend& r, const MpfrBackend& a, double d) { KIRCHHOFF_MPFR_R(mpfr_mul_d(out, a.data(), d, MPFR_RNDN)); }
+inline void eval_multiply(MpfrBackend& r, long i, const MpfrBackend& a) { KIRCHHOFF_MPFR_R(mpfr_mul_si(out, a.data(), i, MPFR_RNDN)); }
+inline void eval_multiply(MpfrBackend& r, unsigned long i, const MpfrBackend& a) { KIRCHHOFF_MPFR_R(mpfr_mul_ui(out, a.data(), i, MPFR_RNDN)); }
+inline void eval_multiply(MpfrBackend& r, double d, const MpfrBackend& a) { KIRCHHOFF_MPFR_R(mpfr_mul_d(out, a.data(), d, MPFR_RNDN)); }
+inline void eval_divide(MpfrBackend& r, const MpfrBackend& a, long i) { KIRCHHOFF_MPFR_R(mpfr_div_si(out, a.data(), i, MPFR_RNDN)); }
+inline void eval_divide(MpfrBackend& r, const MpfrBackend& a, unsigned long i) { KIRCHHOFF_MPFR_R(mpfr_div_ui(out, a.data(), i, MPFR_RNDN)); }
+inline void eval_divide(MpfrBackend& r, const MpfrBackend& a, double d) { KIRCHHOFF_MPFR_R(mpfr_div_d(out, a.data(), d, MPFR_RNDN)); }
+inline void eval_divide(MpfrBackend& r, long i, const MpfrBackend& a) { KIRCHHOFF_MPFR_R(mpfr_si_div(out, i, a.data(), MPFR_RNDN)); }
+inline void eval_divide(MpfrBackend& r, unsigned long i, const MpfrBackend& a) { KIRCHHOFF_MPFR_R(mpfr_ui_div(out, i, a.data(), MPFR_RNDN)); }
+inline void eval_divide(MpfrBackend& r, double d, const MpfrBackend& a) { KIRCHHOFF_MPFR_R(mpfr_d_div(out, d, a.data(), MPFR_RNDN)); }
+
+// Mixed arithmetic with long long and long double operands: the operand exactly, then the same.
+#define KIRCHHOFF_MPFR_WIDE_OPERAND(V)                                                                              \
+  inline void eval_add(MpfrBackend& r, V v) { eval_add(r, MpfrBackend::exact(v)); }                                 \
+  inline void eval_subtract(MpfrBackend& r, V v) { eval_subtract(r, MpfrBackend::exact(v)); }                       \
+  inline void eval_multiply(MpfrBackend& r, V v) { eval_multiply(r, MpfrBackend::exact(v)); }                       \
+  inline void eval_divide(MpfrBackend& r, V v) { eval_divide(r, MpfrBackend::exact(v)); }                           \
+  inline void eval_add(MpfrBackend& r, const MpfrBackend& a, V v) { eval_add(r, a, MpfrBackend::exact(v)); }        \
+  inline void eval_add(MpfrBackend& r, V v, const MpfrBackend& a) { eval_add(r, MpfrBackend::exact(v), a); }        \
+  inline void eval_subtract(MpfrBackend& r, const MpfrBackend& a, V v) { eval_subtract(r, a, MpfrBackend::exact(v)); } \
+  inline void eval_subtract(MpfrBackend& r, V v, const MpfrBackend& a) { eval_subtract(r, MpfrBackend::exact(v), a); } \
+  inline void eval_multiply(MpfrBackend& r, const MpfrBackend& a, V v) { eval_multiply(r, a, MpfrBackend::exact(v)); } \
+  inline void eval_multiply(MpfrBackend& r, V v, const MpfrBackend& a) { eval_multiply(r, MpfrBackend::exact(v), a); } \
+  inline void eval_divide(MpfrBackend& r, const MpfrBackend& a, V v) { eval_divide(r, a, MpfrBackend::exact(v)); }  \
+  inline void eval_divide(MpfrBackend& r, V v, const MpfrBackend& a) { eval_divide(r, MpfrBackend::exact(v), a); }
+KIRCHHOFF_MPFR_WIDE_OPERAND(long long)
+KIRCHHOFF_MPFR_WIDE_OPERAND(unsigned long long)
+KIRCHHOFF_MPFR_WIDE_OPERAND(long double)
+#undef KIRCHHOFF_MPFR_WIDE_OPERAND
+
+inline void eval_multiply_add(MpfrBackend& r, const MpfrBackend& a, const MpfrBackend& b) {
+  KIRCHHOFF_MPFR_R(mpfr_fma(out, a.data(), b.data(), r.data(), MPFR_RNDN));
+}
+inline void eval_multiply_add(MpfrBackend& r, const MpfrBackend& a, const MpfrBackend& b, const MpfrBackend& c) {
+  KIRCHHOFF_MPFR_R(mpfr_fma(out, a.data(), b.data(), c.data(), MPFR_RNDN));
+}
+inline void eval_multiply_subtract(MpfrBackend& r, const MpfrBackend& a, const MpfrBackend& b, const MpfrBackend& c) {
+  KIRCHHOFF_MPFR_R(mpfr_fms(out, a.data(), b.data(), c.data(), MPFR_RNDN));
+}
+
+// Comparisons (NaN compares false; Boost's frontend checks it first as well).
+inline bool eval_eq(const MpfrBackend& a, const MpfrBackend& b) noexcept { return mpfr_equal_p(a.data(), b.data()) != 0; }
+inline bool eval_lt(const MpfrBackend& a, const MpfrBackend& b) noexcept { return mpfr_less_p(a.data(), b.data()) != 0; }
+inline bool eval_gt(const MpfrBackend& a, const MpfrBackend& b) noexcept { return mpfr_greater_p(a.data(), b.data()) != 0; }
+template <class V, class = std::enable_if_t<std::is_arithmetic_v<V>>>
+inline bool eval_eq(const MpfrBackend& a, const V& v) {
+  return !mpfr_nan_p(a.data()) && a.compare(v) == 0;
+}
+template <class V, class = std::enable_if_t<std::is_arithmetic_v<V>>>
+inline bool eval_lt(const MpfrBackend& a, const V& v) {
+  return !mpfr_nan_p(a.data()) && a.compare(v) < 0;
+}
+template <class V, class = std::enable_if_t<std::is_arithmetic_v<V>>>
+inline bool eval_gt(const MpfrBackend& a, const V& v) {
+  return !mpfr_nan_p(a.data()) && a.compare(v) > 0;
+}
+inline bool eval_is_zero(const MpfrBackend& a) noexcept { return mpfr_zero_p(a.data()) != 0; }
+inline int eval_get_sign(const MpfrBackend& a) noexcept { return mpfr_sgn(a.data()); }
+
+// Conversions: to nearest for floating types, toward zero for integers (Boost's rule, and C's).
+inline void eval_convert_to(double* out, const MpfrBackend& a) noexcept { *out = mpfr_get_d(a.data(), MPFR_RNDN); }
+inline void eval_convert_to(float* out, const MpfrBackend& a) noexcept { *out = mpfr_get_flt(a.data(), MPFR_RNDN); }
+inline void eval_convert_to(long double* out, const MpfrBackend& a) noexcept { *out = mpfr_get_ld(a.data(), MPFR_RNDN); }
+inline void check_not_nan(const MpfrBackend& a) {
+  if (mpfr_nan_p(a.data())) throw std::runtime_error("Mpfr: could not convert NaN to an integer");
+}
+inline void eval_convert_to(long* out, const MpfrBackend& a) { check_not_nan(a), *out = mpfr_get_si(a.data(), MPFR_RNDZ); }
+inline void eval_convert_to(unsigned long* out, const MpfrBackend& a) { check_not_nan(a), *out = mpfr_get_ui(a.data(), MPFR_RNDZ); }
+#ifdef _MPFR_H_HAVE_INTMAX_T
+inline void eval_convert_to(long long* out, const MpfrBackend& a) { check_not_nan(a), *out = mpfr_get_sj(a.data(), MPFR_RNDZ); }
+inline void eval_convert_to(unsigned long long* out, const MpfrBackend& a) { check_not_nan(a), *out = mpfr_get_uj(a.data(), MPFR_RNDZ); }
+#endif
+
+// Functions of one argument.
+#define KIRCHHOFF_MPFR_UNARY(name, call) \
+  inline void name(MpfrBackend& r, const MpfrBackend& a) { KIRCHHOFF_MPFR_R(call); }
+KIRCHHOFF_MPFR_UNARY(eval_sqrt, mpfr_sqrt(out, a.data(), MPFR_RNDN))
+KIRCHHOFF_MPFR_UNARY(eval_abs, mpfr_abs(out, a.data(), MPFR_RNDN))
+KIRCHHOFF_MPFR_UNARY(eval_fabs, mpfr_abs(out, a.data(), MPFR_RNDN))
+KIRCHHOFF_MPFR_UNARY(eval_floor, mpfr_floor(out, a.data()))
+KIRCHHOFF_MPFR_UNARY(eval_ceil, mpfr_ceil(out, a.data()))
+KIRCHHOFF_MPFR_UNARY(eval_trunc, mpfr_trunc(out, a.data()))
+KIRCHHOFF_MPFR_UNARY(eval_round, mpfr_round(out, a.data()))  // halfway cases away from zero, as C's round
+KIRCHHOFF_MPFR_UNARY(eval_exp, mpfr_exp(out, a.data(), MPFR_RNDN))
+KIRCHHOFF_MPFR_UNARY(eval_exp2, mpfr_exp2(out, a.data(), MPFR_RNDN))
+KIRCHHOFF_MPFR_UNARY(eval_log, mpfr_log(out, a.data(), MPFR_RNDN))
+KIRCHHOFF_MPFR_UNARY(eval_log10, mpfr_log10(out, a.data(), MPFR_RNDN))
+KIRCHHOFF_MPFR_UNARY(eval_log2, mpfr_log2(out, a.data(), MPFR_RNDN))
+KIRCHHOFF_MPFR_UNARY(eval_sin, mpfr_sin(out, a.data(), MPFR_RNDN))
+KIRCHHOFF_MPFR_UNARY(eval_cos, mpfr_cos(out, a.data(), MPFR_RNDN))
+KIRCHHOFF_MPFR_UNARY(eval_tan, mpfr_tan(out, a.data(), MPFR_RNDN))
+KIRCHHOFF_MPFR_UNARY(eval_asin, mpfr_asin(out, a.data(), MPFR_RNDN))
+KIRCHHOFF_MPFR_UNARY(eval_acos, mpfr_acos(out, a.data(), MPFR_RNDN))
+KIRCHHOFF_MPFR_UNARY(eval_atan, mpfr_atan(out, a.data(), MPFR_RNDN))
+KIRCHHOFF_MPFR_UNARY(eval_sinh, mpfr_sinh(out, a.data(), MPFR_RNDN))
+KIRCHHOFF_MPFR_UNARY(eval_cosh, mpfr_cosh(out, a.data(), MPFR_RNDN))
+KIRCHHOFF_MPFR_UNARY(eval_tanh, mpfr_tanh(out, a.data(), MPFR_RNDN))
+#undef KIRCHHOFF_MPFR_UNARY
+
+// Functions of two arguments.
+inline void eval_atan2(MpfrBackend& r, const MpfrBackend& y, const MpfrBackend& x) { KIRCHHOFF_MPFR_R(mpfr_atan2(out, y.data(), x.data(), MPFR_RNDN)); }
+inline void eval_fmod(MpfrBackend& r, const MpfrBackend& a, const MpfrBackend& b) { KIRCHHOFF_MPFR_R(mpfr_fmod(out, a.data(), b.data(), MPFR_RNDN)); }
+inline void eval_remainder(MpfrBackend& r, const MpfrBackend& a, const MpfrBackend& b) { KIRCHHOFF_MPFR_R(mpfr_remainder(out, a.data(), b.data(), MPFR_RNDN)); }
+inline void eval_remquo(MpfrBackend& r, const MpfrBackend& a, const MpfrBackend& b, int* q) {
+  long l = 0;
+  KIRCHHOFF_MPFR_R(mpfr_remquo(out, &l, a.data(), b.data(), MPFR_RNDN));
+  if (q) *q = static_cast<int>(l);
+}
+inline void eval_hypot(MpfrBackend& r, const MpfrBackend& a, const MpfrBackend& b) { KIRCHHOFF_MPFR_R(mpfr_hypot(out, a.data(), b.data(), MPFR_RNDN)); }
+inline void eval_pow(MpfrBackend& r, const MpfrBackend& b, const MpfrBackend& e) { KIRCHHOFF_MPFR_R(mpfr_pow(out, b.data(), e.data(), MPFR_RNDN)); }
+inline void eval_pow(MpfrBackend& r, const MpfrBackend& b, long e) { KIRCHHOFF_MPFR_R(mpfr_pow_si(out, b.data(), e, MPFR_RNDN)); }
+inline void eval_pow(MpfrBackend& r, const MpfrBackend& b, unsigned long e) { KIRCHHOFF_MPFR_R(mpfr_pow_ui(out, b.data(), e, MPFR_RNDN)); }
+inline void eval_pow(MpfrBackend& r, const MpfrBackend& b, int e) { eval_pow(r, b, static_cast<long>(e)); }
+inline void eval_pow(MpfrBackend& r, const MpfrBackend& b, double e) { eval_pow(r, b, MpfrBackend::exact(e)); }
+inline void eval_ldexp(MpfrBackend& r, const MpfrBackend& a, long e) { KIRCHHOFF_MPFR_R(mpfr_mul_2si(out, a.data(), e, MPFR_RNDN)); }
+inline void eval_frexp(MpfrBackend& r, const MpfrBackend& a, long* e) {
+  mpfr_exp_t x = 0;
+  KIRCHHOFF_MPFR_R(mpfr_frexp(&x, out, a.data(), MPFR_RNDN));
+  *e = static_cast<long>(x);
+}
+inline void eval_frexp(MpfrBackend& r, const MpfrBackend& a, int* e) {
+  long x = 0;
+  eval_frexp(r, a, &x);
+  *e = static_cast<int>(x);
+}
+inline void eval_modf(MpfrBackend& r, const MpfrBackend& a, MpfrBackend* integer_part) {
+  if (integer_part) {
+    MpfrBackend ip;
+    KIRCHHOFF_MPFR_R(mpfr_modf(ip.data(), out, a.data(), MPFR_RNDN));
+    integer_part->swap(ip);
+  } else {
+    KIRCHHOFF_MPFR_R(mpfr_frac(out, a.data(), MPFR_RNDN));
+  }
+}
+
+inline int eval_fpclassify(const MpfrBackend& a) noexcept {
+  return mpfr_inf_p(a.data()) ? FP_INFINITE : mpfr_nan_p(a.data()) ? FP_NAN : mpfr_zero_p(a.data()) ? FP_ZERO : FP_NORMAL;
+}
+inline int eval_signbit(const MpfrBackend& a) noexcept { return mpfr_signbit(a.data()) ? 1 : 0; }
+
+#undef KIRCHHOFF_MPFR_R
+
+}  // namespace detail
+
+/// The calling thread's working precision in bits (kMpfrDefaultBits until MpfrPrecisionGuard).
+inline int mpfr_working_bits() noexcept { return static_cast<int>(detail::mpfr_thread_precision()); }
+
+}  // namespace kirchhoff
+
+namespace boost::multiprecision {
+
+template <>
+struct number_category<kirchhoff::detail::MpfrBackend> : public mpl::int_<number_kind_floating_point> {};
+
+// The C99 functions that Boost's frontend would compute by Boost.Math's generic code: MPFR's,
+// at the working precision. (More specialised than Boost's templates on any backend.)
+#define KIRCHHOFF_MPFR_C99(name, call)                                                           \
+  template <expression_template_option ET>                                                       \
+  number<kirchhoff::detail::MpfrBackend, ET> name(const number<kirchhoff::detail::MpfrBackend, ET>& x) { \
+    number<kirchhoff::detail::MpfrBackend, ET> r;                                                \
+    call(r.backend().data(), x.backend().data(), MPFR_RNDN);                                     \
+    return r;                                                                                    \
+  }
+KIRCHHOFF_MPFR_C99(cbrt, mpfr_cbrt)
+KIRCHHOFF_MPFR_C99(log1p, mpfr_log1p)
+KIRCHHOFF_MPFR_C99(expm1, mpfr_expm1)
+KIRCHHOFF_MPFR_C99(asinh, mpfr_asinh)
+KIRCHHOFF_MPFR_C99(acosh, mpfr_acosh)
+KIRCHHOFF_MPFR_C99(atanh, mpfr_atanh)
+KIRCHHOFF_MPFR_C99(erf, mpfr_erf)
+KIRCHHOFF_MPFR_C99(erfc, mpfr_erfc)
+KIRCHHOFF_MPFR_C99(tgamma, mpfr_gamma)
+#undef KIRCHHOFF_MPFR_C99
+
+template <expression_template_option ET>
+number<kirchhoff::detail::MpfrBackend, ET> lgamma(const number<kirchhoff::detail::MpfrBackend, ET>& x) {
+  number<kirchhoff::detail::MpfrBackend, ET> r;
+  int sign = 0;
+  mpfr_lgamma(r.backend().data(), &sign, x.backend().data(), MPFR_RNDN);
+  return r;
+}
+
+template <expression_template_option ET>
+number<kirchhoff::detail::MpfrBackend, ET> copysign(const number<kirchhoff::detail::MpfrBackend, ET>& x,
+                                                    const number<kirchhoff::detail::MpfrBackend, ET>& y) {
+  number<kirchhoff::detail::MpfrBackend, ET> r;
+  mpfr_copysign(r.backend().data(), x.backend().data(), y.backend().data(), MPFR_RNDN);
+  return r;
+}
+
+}  // namespace boost::multiprecision
+
+namespace std {
+
+/// Boost's limits for a variable-precision type (mpfr_float_backend<0>): not `is_specialized`,
+/// digits INT_MAX; epsilon() and round_error() at the calling thread's working precision.
+template <boost::multiprecision::expression_template_option ET>
+class numeric_limits<boost::multiprecision::number<kirchhoff::detail::MpfrBackend, ET>> {
+  using number_type = boost::multiprecision::number<kirchhoff::detail::MpfrBackend, ET>;
+
+ public:
+  static constexpr bool is_specialized = false;
+  static number_type(min)() {
+    number_type v(1);
+    mpfr_mul_2si(v.backend().data(), v.backend().data(), mpfr_get_emin() - 1, MPFR_RNDN);
+    return v;
+  }
+  static number_type(max)() {
+    number_type v;
+    mpfr_set_inf(v.backend().data(), 1);
+    mpfr_nextbelow(v.backend().data());
+    return v;
+  }
+  static number_type lowest() { return -(max)(); }
+  static constexpr int digits = INT_MAX;
+  static constexpr int digits10 = INT_MAX;
+  static constexpr int max_digits10 = INT_MAX;
+  static constexpr bool is_signed = true;
+  static constexpr bool is_integer = false;
+  static constexpr bool is_exact = false;
+  static constexpr int radix = 2;
+  /// 2^(1 - working bits), exactly.
+  static number_type epsilon() {
+    number_type v(1);
+    mpfr_mul_2si(v.backend().data(), v.backend().data(), 1 - kirchhoff::mpfr_working_bits(), MPFR_RNDN);
+    return v;
+  }
+  static number_type round_error() {
+    number_type v(1);
+    mpfr_mul_2si(v.backend().data(), v.backend().data(), -1, MPFR_RNDN);
+    return v;
+  }
+  static constexpr long min_exponent = MPFR_EMIN_DEFAULT;
+  static constexpr long min_exponent10 = (MPFR_EMIN_DEFAULT / 1000) * 301L;
+  static constexpr long max_exponent = MPFR_EMAX_DEFAULT;
+  static constexpr long max_exponent10 = (MPFR_EMAX_DEFAULT / 1000) * 301L;
+  static constexpr bool has_infinity = true;
+  static constexpr bool has_quiet_NaN = true;
+  static constexpr bool has_signaling_NaN = false;
+  static constexpr float_denorm_style has_denorm = denorm_absent;
+  static constexpr bool has_denorm_loss = false;
+  static number_type infinity() {
+    number_type v;
+    mpfr_set_inf(v.backend().data(), 1);
+    return v;
+  }
+  static number_type quiet_NaN() {
+    number_type v;
+    mpfr_set_nan(v.backend().data());
+    return v;
+  }
+  static number_type signaling_NaN() { return number_type(0); }
+  static number_type denorm_min() { return (min)(); }
+  static constexpr bool is_iec559 = false;
+  static constexpr bool is_bounded = true;
+  static constexpr bool is_modulo = false;
+  static constexpr bool traps = false;
+  static constexpr bool tinyness_before = false;
+  static constexpr float_round_style round_style = round_to_nearest;
+};
+
+}  // namespace std
+
+namespace Eigen {
+
+/// Eigen's traits of the scalar, at the calling thread's working precision (Boost's generic
+/// NumTraits would ask the backend for a default precision in decimal digits).
+template <boost::multiprecision::expression_template_option ET>
+struct NumTraits<boost::multiprecision::number<kirchhoff::detail::MpfrBackend, ET>> {
+  using Real = boost::multiprecision::number<kirchhoff::detail::MpfrBackend, ET>;
+  using NonInteger = Real;
+  using Literal = double;
+  using Nested = Real;
+  enum {
+    IsComplex = 0,
+    IsInteger = 0,
+    ReadCost = 1,
+    AddCost = 4,
+    MulCost = 8,
+    IsSigned = 1,
+    RequireInitialization = 1,
+  };
+  static Real epsilon() { return std::numeric_limits<Real>::epsilon(); }
+  static Real dummy_precision() { return 1000 * epsilon(); }
+  static Real highest() { return (std::numeric_limits<Real>::max)(); }
+  static Real lowest() { return std::numeric_limits<Real>::lowest(); }
+  static Real infinity() { return std::numeric_limits<Real>::infinity(); }
+  static Real quiet_NaN() { return std::numeric_limits<Real>::quiet_NaN(); }
+  static int digits() { return kirchhoff::mpfr_working_bits(); }
+  static int digits10() { return static_cast<int>((kirchhoff::mpfr_working_bits() - 1) * 0.30102999566398120); }
+  static int max_digits10() { return static_cast<int>(mpfr_get_str_ndigits(10, kirchhoff::mpfr_working_bits())); }
+};
+
+}  // namespace Eigen
+
+namespace boost::math {
+
+namespace tools {
+
+#define KIRCHHOFF_MPFR_MATH_TOOLS(ET)                                                                      \
+  template <>                                                                                              \
+  inline int digits<boost::multiprecision::number<kirchhoff::detail::MpfrBackend, ET>>() noexcept {        \
+    return kirchhoff::mpfr_working_bits();                                                                 \
+  }                                                                                                        \
+  template <>                                                                                              \
+  inline boost::multiprecision::number<kirchhoff::detail::MpfrBackend, ET>                                 \
+  max_value<boost::multiprecision::number<kirchhoff::detail::MpfrBackend, ET>>() {                         \
+    return (std::numeric_limits<boost::multiprecision::number<kirchhoff::detail::MpfrBackend, ET>>::max)(); \
+  }                                                                                                        \
+  template <>                                                                                              \
+  inline boost::multiprecision::number<kirchhoff::detail::MpfrBackend, ET>                                 \
+  min_value<boost::multiprecision::number<kirchhoff::detail::MpfrBackend, ET>>() {                         \
+    return (std::numeric_limits<boost::multiprecision::number<kirchhoff::detail::MpfrBackend, ET>>::min)(); \
+  }                                                                                                        \
+  template <>                                                                                              \
+  inline boost::multiprecision::number<kirchhoff::detail::MpfrBackend, ET>                                 \
+  epsilon<boost::multiprecision::number<kirchhoff::detail::MpfrBackend, ET>>() {                           \
+    return std::numeric_limits<boost::multiprecision::number<kirchhoff::detail::MpfrBackend, ET>>::epsilon(); \
+  }
+KIRCHHOFF_MPFR_MATH_TOOLS(boost::multiprecision::et_off)
+KIRCHHOFF_MPFR_MATH_TOOLS(boost::multiprecision::et_on)
+#undef KIRCHHOFF_MPFR_MATH_TOOLS
+
+}  // namespace tools
+
+namespace constants::detail {
+
+/// pi and ln 2 by MPFR at the working precision, computed per call (MPFR caches them per thread).
+template <boost::multiprecision::expression_template_option ET>
+struct constant_pi<boost::multiprecision::number<kirchhoff::detail::MpfrBackend, ET>> {
+  using result_type = boost::multiprecision::number<kirchhoff::detail::MpfrBackend, ET>;
+  template <int N>
+  static result_type get(const boost::integral_constant<int, N>&) {
+    result_type r;
+    mpfr_const_pi(r.backend().data(), MPFR_RNDN);
+    return r;
+  }
+};
+template <boost::multiprecision::expression_template_option ET>
+struct constant_ln_two<boost::multiprecision::number<kirchhoff::detail::MpfrBackend, ET>> {
+  using result_type = boost::multiprecision::number<kirchhoff::detail::MpfrBackend, ET>;
+  template <int N>
+  static result_type get(const boost::integral_constant<int, N>&) {
+    result_type r;
+    mpfr_const_log2(r.backend().data(), MPFR_RNDN);
+    return r;
+  }
+};
+
+}  // namespace constants::detail
+
+}  // namespace boost::math
