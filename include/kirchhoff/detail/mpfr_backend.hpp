@@ -54,10 +54,93 @@ inline constexpr int kMpfrDefaultBits = 53;
 
 namespace detail {
 
+// The library is built position-independent: without this, every access of a thread_local goes
+// through __tls_get_addr (4 % of a 256-bit state evaluation). Initial-exec is the model of a
+// library linked into the program (or loaded with it), which is how kirchhoff is used.
+#if defined(__GNUC__) && !defined(__INTEL_COMPILER)
+#define KIRCHHOFF_TLS_MODEL __attribute__((tls_model("initial-exec")))
+#else
+#define KIRCHHOFF_TLS_MODEL
+#endif
+
 /// The calling thread's working precision in bits (the storage behind MpfrPrecisionGuard).
 inline mpfr_prec_t& mpfr_thread_precision() noexcept {
-  thread_local mpfr_prec_t bits = kMpfrDefaultBits;
+  thread_local mpfr_prec_t bits KIRCHHOFF_TLS_MODEL = kMpfrDefaultBits;
   return bits;
+}
+
+/// A per-thread cache of the limbs of destroyed numbers, handed to the next new numbers of the
+/// same size instead of a free and a malloc (a fifth of the time of a 256-bit state evaluation
+/// went to mpfr_init2 and mpfr_clear): a few stacks, one per limb count. A number destroyed in
+/// another thread than the one that made it goes to that thread's cache (the limbs come from
+/// GMP's allocator either way). At thread exit the cache is freed and closed.
+struct MpfrLimbCache {
+  static constexpr int kSizes = 4;
+  static constexpr int kDepth = 32;
+  struct Stack {
+    long limbs;  ///< limb count of the numbers in this stack
+    int count;
+    __mpfr_struct slots[kDepth];
+  };
+  Stack stacks[kSizes];
+  bool registered;  ///< the thread-exit cleaner exists
+  bool closed;      ///< the thread is exiting: free instead of caching
+
+  static long limbs_of(mpfr_prec_t p) noexcept { return static_cast<long>((p - 1) / GMP_NUMB_BITS) + 1; }
+
+  /// x becomes a cached number set to precision p (value unspecified); false if none is cached.
+  bool take(mpfr_ptr x, mpfr_prec_t p) noexcept {
+    const long n = limbs_of(p);
+    for (Stack& s : stacks) {
+      if (s.count == 0 || s.limbs != n) continue;
+      *x = s.slots[--s.count];
+      if (mpfr_get_prec(x) != p) mpfr_set_prec(x, p);  // the same limb count: no reallocation
+      return true;
+    }
+    return false;
+  }
+  /// Keeps x's limbs for later (x is then empty); false if there is no room (free x instead).
+  bool give(mpfr_ptr x) noexcept;
+  void clear() noexcept {
+    for (Stack& s : stacks)
+      while (s.count > 0) mpfr_clear(&s.slots[--s.count]);
+  }
+};
+
+inline MpfrLimbCache& mpfr_limb_cache() noexcept {
+  thread_local MpfrLimbCache cache KIRCHHOFF_TLS_MODEL{};  // trivial: no guard, valid until thread exit
+  return cache;
+}
+
+struct MpfrLimbCacheCleaner {
+  ~MpfrLimbCacheCleaner() {
+    MpfrLimbCache& cache = mpfr_limb_cache();
+    cache.closed = true;
+    cache.clear();
+  }
+};
+
+inline bool MpfrLimbCache::give(mpfr_ptr x) noexcept {
+  if (closed) return false;
+  if (!registered) {
+    registered = true;
+    thread_local MpfrLimbCacheCleaner cleaner;  // destroyed at thread exit, frees what is cached
+    (void)cleaner;
+  }
+  const long n = limbs_of(mpfr_get_prec(x));
+  Stack* empty = nullptr;
+  for (Stack& s : stacks) {
+    if (s.count > 0 && s.limbs == n) {
+      if (s.count == kDepth) return false;
+      s.slots[s.count++] = *x;
+      return true;
+    }
+    if (s.count == 0 && !empty) empty = &s;
+  }
+  if (!empty) return false;
+  empty->limbs = n;
+  empty->slots[empty->count++] = *x;
+  return true;
 }
 
 /// An MPFR number whose new values take the calling thread's working precision (file comment).
@@ -100,7 +183,7 @@ class MpfrBackend {
   MpfrBackend(const char* s) { init(mpfr_thread_precision()), set(s); }
 
   ~MpfrBackend() {
-    if (!empty()) mpfr_clear(m_data);
+    if (!empty() && !mpfr_limb_cache().give(m_data)) mpfr_clear(m_data);
   }
 
   /// Takes o's value and precision.
@@ -155,7 +238,7 @@ class MpfrBackend {
   /// True after a move from this object (no limbs).
   bool empty() const noexcept { return m_data[0]._mpfr_d == nullptr; }
 
-  /// A number of precision `bits` (value NaN): the destination of a result.
+  /// A number of precision `bits` (value unspecified): the destination of a result.
   static MpfrBackend with_precision(mpfr_prec_t bits) { return MpfrBackend(bits, Uninitialised{}); }
 
   /// v exactly (a precision that holds it), for the operands of mixed arithmetic.
@@ -180,7 +263,9 @@ class MpfrBackend {
   struct Uninitialised {};
   MpfrBackend(mpfr_prec_t bits, Uninitialised) { init(bits); }
 
-  void init(mpfr_prec_t bits) { mpfr_init2(m_data, bits); }
+  void init(mpfr_prec_t bits) {
+    if (!mpfr_limb_cache().take(m_data, bits)) mpfr_init2(m_data, bits);
+  }
   /// Makes *this a number at the working precision (its value is overwritten next).
   void reset() {
     const mpfr_prec_t p = mpfr_thread_precision();
@@ -324,62 +409,35 @@ inline void eval_multiply(MpfrBackend& r, const MpfrBackend& a, const MpfrBacken
 }
 inline void eval_divide(MpfrBackend& r, const MpfrBackend& a, const MpfrBackend& b) { KIRCHHOFF_MPFR_R(mpfr_div(out, a.data(), b.data(), MPFR_RNDN)); }
 
-inline void eval_add(MpfrBackend& r, long i) { KIRCHHOFF_MPFR_R(mpfr_add_si(out, r.data(), i, MPFR_RNDN)); }
-inline void eval_add(MpfrBackend& r, unsigned long i) { KIRCHHOFF_MPFR_R(mpfr_add_ui(out, r.data(), i, MPFR_RNDN)); }
-inline void eval_add(MpfrBackend& r, double d) { KIRCHHOFF_MPFR_R(mpfr_add_d(out, r.data(), d, MPFR_RNDN)); }
-inline void eval_subtract(MpfrBackend& r, long i) { KIRCHHOFF_MPFR_R(mpfr_sub_si(out, r.data(), i, MPFR_RNDN)); }
-inline void eval_subtract(MpfrBackend& r, unsigned long i) { KIRCHHOFF_MPFR_R(mpfr_sub_ui(out, r.data(), i, MPFR_RNDN)); }
-inline void eval_subtract(MpfrBackend& r, double d) { KIRCHHOFF_MPFR_R(mpfr_sub_d(out, r.data(), d, MPFR_RNDN)); }
-inline void eval_multiply(MpfrBackend& r, long i) { KIRCHHOFF_MPFR_R(mpfr_mul_si(out, r.data(), i, MPFR_RNDN)); }
-inline void eval_multiply(MpfrBackend& r, unsigned long i) { KIRCHHOFF_MPFR_R(mpfr_mul_ui(out, r.data(), i, MPFR_RNDN)); }
-inline void eval_multiply(MpfrBackend& r, double d) { KIRCHHOFF_MPFR_R(mpfr_mul_d(out, r.data(), d, MPFR_RNDN)); }
-inline void eval_divide(MpfrBackend& r, long i) { KIRCHHOFF_MPFR_R(mpfr_div_si(out, r.data(), i, MPFR_RNDN)); }
-inline void eval_divide(MpfrBackend& r, unsigned long i) { KIRCHHOFF_MPFR_R(mpfr_div_ui(out, r.data(), i, MPFR_RNDN)); }
-inline void eval_divide(MpfrBackend& r, double d) { KIRCHHOFF_MPFR_R(mpfr_div_d(out, r.data(), d, MPFR_RNDN)); }
-
-inline void eval_add(MpfrBackend& r, const MpfrBackend& a, long i) { KIRCHHOFF_MPFR_R(mpfr_add_si(out, a.data(), i, MPFR_RNDN)); }
-inline void eval_add(MpfrBackend& r, const MpfrBackend& a, unsigned long i) { KIRCHHOFF_MPFR_R(mpfr_add_ui(out, a.data(), i, MPFR_RNDN)); }
-inline void eval_add(MpfrBackend& r, const MpfrBackend& a, double d) { KIRCHHOFF_MPFR_R(mpfr_add_d(out, a.data(), d, MPFR_RNDN)); }
-inline void eval_add(MpfrBackend& r, long i, const MpfrBackend& a) { KIRCHHOFF_MPFR_R(mpfr_add_si(out, a.data(), i, MPFR_RNDN)); }
-inline void eval_add(MpfrBackend& r, unsigned long i, const MpfrBackend& a) { KIRCHHOFF_MPFR_R(mpfr_add_ui(out, a.data(), i, MPFR_RNDN)); }
-inline void eval_add(MpfrBackend& r, double d, const MpfrBackend& a) { KIRCHHOFF_MPFR_R(mpfr_add_d(out, a.data(), d, MPFR_RNDN)); }
-inline void eval_subtract(MpfrBackend& r, const MpfrBackend& a, long i) { KIRCHHOFF_MPFR_R(mpfr_sub_si(out, a.data(), i, MPFR_RNDN)); }
-inline void eval_subtract(MpfrBackend& r, const MpfrBackend& a, unsigned long i) { KIRCHHOFF_MPFR_R(mpfr_sub_ui(out, a.data(), i, MPFR_RNDN)); }
-inline void eval_subtract(MpfrBackend& r, const MpfrBackend& a, double d) { KIRCHHOFF_MPFR_R(mpfr_sub_d(out, a.data(), d, MPFR_RNDN)); }
-inline void eval_subtract(MpfrBackend& r, long i, const MpfrBackend& a) { KIRCHHOFF_MPFR_R(mpfr_si_sub(out, i, a.data(), MPFR_RNDN)); }
-inline void eval_subtract(MpfrBackend& r, unsigned long i, const MpfrBackend& a) { KIRCHHOFF_MPFR_R(mpfr_ui_sub(out, i, a.data(), MPFR_RNDN)); }
-inline void eval_subtract(MpfrBackend& r, double d, const MpfrBackend& a) { KIRCHHOFF_MPFR_R(mpfr_d_sub(out, d, a.data(), MPFR_RNDN)); }
-inline void eval_multiply(MpfrBackend& r, const MpfrBackend& a, long i) { KIRCHHOFF_MPFR_R(mpfr_mul_si(out, a.data(), i, MPFR_RNDN)); }
-inline void eval_multiply(MpfrBackend& r, const MpfrBackend& a, unsigned long i) { KIRCHHOFF_MPFR_R(mpfr_mul_ui(out, a.data(), i, MPFR_RNDN)); }
-inline void eval_multiply(MpfrBackend& r, const MpfrBackend& a, double d) { KIRCHHOFF_MPFR_R(mpfr_mul_d(out, a.data(), d, MPFR_RNDN)); }
-inline void eval_multiply(MpfrBackend& r, long i, const MpfrBackend& a) { KIRCHHOFF_MPFR_R(mpfr_mul_si(out, a.data(), i, MPFR_RNDN)); }
-inline void eval_multiply(MpfrBackend& r, unsigned long i, const MpfrBackend& a) { KIRCHHOFF_MPFR_R(mpfr_mul_ui(out, a.data(), i, MPFR_RNDN)); }
-inline void eval_multiply(MpfrBackend& r, double d, const MpfrBackend& a) { KIRCHHOFF_MPFR_R(mpfr_mul_d(out, a.data(), d, MPFR_RNDN)); }
-inline void eval_divide(MpfrBackend& r, const MpfrBackend& a, long i) { KIRCHHOFF_MPFR_R(mpfr_div_si(out, a.data(), i, MPFR_RNDN)); }
-inline void eval_divide(MpfrBackend& r, const MpfrBackend& a, unsigned long i) { KIRCHHOFF_MPFR_R(mpfr_div_ui(out, a.data(), i, MPFR_RNDN)); }
-inline void eval_divide(MpfrBackend& r, const MpfrBackend& a, double d) { KIRCHHOFF_MPFR_R(mpfr_div_d(out, a.data(), d, MPFR_RNDN)); }
-inline void eval_divide(MpfrBackend& r, long i, const MpfrBackend& a) { KIRCHHOFF_MPFR_R(mpfr_si_div(out, i, a.data(), MPFR_RNDN)); }
-inline void eval_divide(MpfrBackend& r, unsigned long i, const MpfrBackend& a) { KIRCHHOFF_MPFR_R(mpfr_ui_div(out, i, a.data(), MPFR_RNDN)); }
-inline void eval_divide(MpfrBackend& r, double d, const MpfrBackend& a) { KIRCHHOFF_MPFR_R(mpfr_d_div(out, d, a.data(), MPFR_RNDN)); }
-
-// Mixed arithmetic with long long and long double operands: the operand exactly, then the same.
-#define KIRCHHOFF_MPFR_WIDE_OPERAND(V)                                                                              \
-  inline void eval_add(MpfrBackend& r, V v) { eval_add(r, MpfrBackend::exact(v)); }                                 \
-  inline void eval_subtract(MpfrBackend& r, V v) { eval_subtract(r, MpfrBackend::exact(v)); }                       \
-  inline void eval_multiply(MpfrBackend& r, V v) { eval_multiply(r, MpfrBackend::exact(v)); }                       \
-  inline void eval_divide(MpfrBackend& r, V v) { eval_divide(r, MpfrBackend::exact(v)); }                           \
-  inline void eval_add(MpfrBackend& r, const MpfrBackend& a, V v) { eval_add(r, a, MpfrBackend::exact(v)); }        \
-  inline void eval_add(MpfrBackend& r, V v, const MpfrBackend& a) { eval_add(r, MpfrBackend::exact(v), a); }        \
-  inline void eval_subtract(MpfrBackend& r, const MpfrBackend& a, V v) { eval_subtract(r, a, MpfrBackend::exact(v)); } \
-  inline void eval_subtract(MpfrBackend& r, V v, const MpfrBackend& a) { eval_subtract(r, MpfrBackend::exact(v), a); } \
-  inline void eval_multiply(MpfrBackend& r, const MpfrBackend& a, V v) { eval_multiply(r, a, MpfrBackend::exact(v)); } \
-  inline void eval_multiply(MpfrBackend& r, V v, const MpfrBackend& a) { eval_multiply(r, MpfrBackend::exact(v), a); } \
-  inline void eval_divide(MpfrBackend& r, const MpfrBackend& a, V v) { eval_divide(r, a, MpfrBackend::exact(v)); }  \
-  inline void eval_divide(MpfrBackend& r, V v, const MpfrBackend& a) { eval_divide(r, MpfrBackend::exact(v), a); }
-KIRCHHOFF_MPFR_WIDE_OPERAND(long long)
-KIRCHHOFF_MPFR_WIDE_OPERAND(unsigned long long)
-KIRCHHOFF_MPFR_WIDE_OPERAND(long double)
-#undef KIRCHHOFF_MPFR_WIDE_OPERAND
+// Mixed arithmetic: r op= v, r = a op v and r = v op a, for v of type long, unsigned long and
+// double by MPFR's own mixed functions (v enters exactly), for long long and long double by an
+// exact copy of v (MpfrBackend::exact).
+template <auto F, class V>
+inline int commuted(mpfr_ptr out, V v, mpfr_srcptr a, mpfr_rnd_t rnd) {
+  return F(out, a, v, rnd);
+}
+#define KIRCHHOFF_MPFR_MIXED_ONE(eval, V, right, left)                                                               \
+  inline void eval(MpfrBackend& r, V v) { KIRCHHOFF_MPFR_R(right(out, r.data(), v, MPFR_RNDN)); }                    \
+  inline void eval(MpfrBackend& r, const MpfrBackend& a, V v) { KIRCHHOFF_MPFR_R(right(out, a.data(), v, MPFR_RNDN)); } \
+  inline void eval(MpfrBackend& r, V v, const MpfrBackend& a) { KIRCHHOFF_MPFR_R(left(out, v, a.data(), MPFR_RNDN)); }
+#define KIRCHHOFF_MPFR_WIDE_ONE(eval, V)                                                                  \
+  inline void eval(MpfrBackend& r, V v) { eval(r, MpfrBackend::exact(v)); }                               \
+  inline void eval(MpfrBackend& r, const MpfrBackend& a, V v) { eval(r, a, MpfrBackend::exact(v)); }      \
+  inline void eval(MpfrBackend& r, V v, const MpfrBackend& a) { eval(r, MpfrBackend::exact(v), a); }
+#define KIRCHHOFF_MPFR_MIXED(eval, right_si, right_ui, right_d, left_si, left_ui, left_d) \
+  KIRCHHOFF_MPFR_MIXED_ONE(eval, long, right_si, left_si)                                 \
+  KIRCHHOFF_MPFR_MIXED_ONE(eval, unsigned long, right_ui, left_ui)                        \
+  KIRCHHOFF_MPFR_MIXED_ONE(eval, double, right_d, left_d)                                 \
+  KIRCHHOFF_MPFR_WIDE_ONE(eval, long long)                                                \
+  KIRCHHOFF_MPFR_WIDE_ONE(eval, unsigned long long)                                       \
+  KIRCHHOFF_MPFR_WIDE_ONE(eval, long double)
+KIRCHHOFF_MPFR_MIXED(eval_add, mpfr_add_si, mpfr_add_ui, mpfr_add_d, commuted<mpfr_add_si>, commuted<mpfr_add_ui>, commuted<mpfr_add_d>)
+KIRCHHOFF_MPFR_MIXED(eval_subtract, mpfr_sub_si, mpfr_sub_ui, mpfr_sub_d, mpfr_si_sub, mpfr_ui_sub, mpfr_d_sub)
+KIRCHHOFF_MPFR_MIXED(eval_multiply, mpfr_mul_si, mpfr_mul_ui, mpfr_mul_d, commuted<mpfr_mul_si>, commuted<mpfr_mul_ui>, commuted<mpfr_mul_d>)
+KIRCHHOFF_MPFR_MIXED(eval_divide, mpfr_div_si, mpfr_div_ui, mpfr_div_d, mpfr_si_div, mpfr_ui_div, mpfr_d_div)
+#undef KIRCHHOFF_MPFR_MIXED
+#undef KIRCHHOFF_MPFR_WIDE_ONE
+#undef KIRCHHOFF_MPFR_MIXED_ONE
 
 inline void eval_multiply_add(MpfrBackend& r, const MpfrBackend& a, const MpfrBackend& b) {
   KIRCHHOFF_MPFR_R(mpfr_fma(out, a.data(), b.data(), r.data(), MPFR_RNDN));
@@ -553,45 +611,29 @@ class numeric_limits<boost::multiprecision::number<kirchhoff::detail::MpfrBacken
 
  public:
   static constexpr bool is_specialized = false;
-  static number_type(min)() {
-    number_type v(1);
-    mpfr_mul_2si(v.backend().data(), v.backend().data(), mpfr_get_emin() - 1, MPFR_RNDN);
-    return v;
-  }
+  static constexpr int digits = INT_MAX, digits10 = INT_MAX, max_digits10 = INT_MAX, radix = 2;
+  static constexpr bool is_signed = true, is_integer = false, is_exact = false, is_iec559 = false,
+                        is_bounded = true, is_modulo = false, traps = false, tinyness_before = false;
+  static constexpr bool has_infinity = true, has_quiet_NaN = true, has_signaling_NaN = false,
+                        has_denorm_loss = false;
+  static constexpr float_denorm_style has_denorm = denorm_absent;
+  static constexpr float_round_style round_style = round_to_nearest;
+  static constexpr long min_exponent = MPFR_EMIN_DEFAULT, max_exponent = MPFR_EMAX_DEFAULT;
+  static constexpr long min_exponent10 = (MPFR_EMIN_DEFAULT / 1000) * 301L;
+  static constexpr long max_exponent10 = (MPFR_EMAX_DEFAULT / 1000) * 301L;
+
+  /// 2^(1 - working bits), exactly.
+  static number_type epsilon() { return power_of_two(1 - kirchhoff::mpfr_working_bits()); }
+  static number_type round_error() { return power_of_two(-1); }
+  /// The smallest positive number in the current exponent range (MPFR has no subnormals).
+  static number_type(min)() { return power_of_two(mpfr_get_emin() - 1); }
+  static number_type denorm_min() { return (min)(); }
   static number_type(max)() {
-    number_type v;
-    mpfr_set_inf(v.backend().data(), 1);
+    number_type v = infinity();
     mpfr_nextbelow(v.backend().data());
     return v;
   }
   static number_type lowest() { return -(max)(); }
-  static constexpr int digits = INT_MAX;
-  static constexpr int digits10 = INT_MAX;
-  static constexpr int max_digits10 = INT_MAX;
-  static constexpr bool is_signed = true;
-  static constexpr bool is_integer = false;
-  static constexpr bool is_exact = false;
-  static constexpr int radix = 2;
-  /// 2^(1 - working bits), exactly.
-  static number_type epsilon() {
-    number_type v(1);
-    mpfr_mul_2si(v.backend().data(), v.backend().data(), 1 - kirchhoff::mpfr_working_bits(), MPFR_RNDN);
-    return v;
-  }
-  static number_type round_error() {
-    number_type v(1);
-    mpfr_mul_2si(v.backend().data(), v.backend().data(), -1, MPFR_RNDN);
-    return v;
-  }
-  static constexpr long min_exponent = MPFR_EMIN_DEFAULT;
-  static constexpr long min_exponent10 = (MPFR_EMIN_DEFAULT / 1000) * 301L;
-  static constexpr long max_exponent = MPFR_EMAX_DEFAULT;
-  static constexpr long max_exponent10 = (MPFR_EMAX_DEFAULT / 1000) * 301L;
-  static constexpr bool has_infinity = true;
-  static constexpr bool has_quiet_NaN = true;
-  static constexpr bool has_signaling_NaN = false;
-  static constexpr float_denorm_style has_denorm = denorm_absent;
-  static constexpr bool has_denorm_loss = false;
   static number_type infinity() {
     number_type v;
     mpfr_set_inf(v.backend().data(), 1);
@@ -602,14 +644,14 @@ class numeric_limits<boost::multiprecision::number<kirchhoff::detail::MpfrBacken
     mpfr_set_nan(v.backend().data());
     return v;
   }
-  static number_type signaling_NaN() { return number_type(0); }
-  static number_type denorm_min() { return (min)(); }
-  static constexpr bool is_iec559 = false;
-  static constexpr bool is_bounded = true;
-  static constexpr bool is_modulo = false;
-  static constexpr bool traps = false;
-  static constexpr bool tinyness_before = false;
-  static constexpr float_round_style round_style = round_to_nearest;
+  static number_type signaling_NaN() { return quiet_NaN(); }
+
+ private:
+  static number_type power_of_two(long e) {
+    number_type v(1);
+    mpfr_mul_2si(v.backend().data(), v.backend().data(), e, MPFR_RNDN);
+    return v;
+  }
 };
 
 }  // namespace std
@@ -679,26 +721,20 @@ KIRCHHOFF_MPFR_MATH_TOOLS(boost::multiprecision::et_on)
 namespace constants::detail {
 
 /// pi and ln 2 by MPFR at the working precision, computed per call (MPFR caches them per thread).
-template <boost::multiprecision::expression_template_option ET>
-struct constant_pi<boost::multiprecision::number<kirchhoff::detail::MpfrBackend, ET>> {
-  using result_type = boost::multiprecision::number<kirchhoff::detail::MpfrBackend, ET>;
-  template <int N>
-  static result_type get(const boost::integral_constant<int, N>&) {
-    result_type r;
-    mpfr_const_pi(r.backend().data(), MPFR_RNDN);
-    return r;
-  }
-};
-template <boost::multiprecision::expression_template_option ET>
-struct constant_ln_two<boost::multiprecision::number<kirchhoff::detail::MpfrBackend, ET>> {
-  using result_type = boost::multiprecision::number<kirchhoff::detail::MpfrBackend, ET>;
-  template <int N>
-  static result_type get(const boost::integral_constant<int, N>&) {
-    result_type r;
-    mpfr_const_log2(r.backend().data(), MPFR_RNDN);
-    return r;
-  }
-};
+#define KIRCHHOFF_MPFR_CONSTANT(name, mpfr_function)                                             \
+  template <boost::multiprecision::expression_template_option ET>                                \
+  struct name<boost::multiprecision::number<kirchhoff::detail::MpfrBackend, ET>> {               \
+    using result_type = boost::multiprecision::number<kirchhoff::detail::MpfrBackend, ET>;      \
+    template <int N>                                                                             \
+    static result_type get(const boost::integral_constant<int, N>&) {                            \
+      result_type r;                                                                             \
+      mpfr_function(r.backend().data(), MPFR_RNDN);                                              \
+      return r;                                                                                  \
+    }                                                                                            \
+  };
+KIRCHHOFF_MPFR_CONSTANT(constant_pi, mpfr_const_pi)
+KIRCHHOFF_MPFR_CONSTANT(constant_ln_two, mpfr_const_log2)
+#undef KIRCHHOFF_MPFR_CONSTANT
 
 }  // namespace constants::detail
 
