@@ -10,8 +10,8 @@
 ///     kirchhoff::mpfr_working_bits().
 ///   - Every new number is at the calling thread's working precision: default (zero), from an
 ///     integer, double, long double or decimal text (mpfr_set_str, correctly rounded), and every
-///     result of arithmetic, of a comparison-free function (sqrt, sin, pow, floor, ...) and of a
-///     compound assignment (x += y rounds x + y to the working precision), whatever the precision
+///     result of arithmetic, of a function (sqrt, sin, pow, floor, ...) and of a compound
+///     assignment (x += y rounds x + y to the working precision), whatever the precision
 ///     of the operands: no result takes the larger precision of its operands.
 ///   - Copies and moves keep the source's precision (construction and assignment alike), so a
 ///     number made at another precision stays what it is until it is computed with;
@@ -20,6 +20,8 @@
 ///     mpfr_mul_d, ...), so `x * 0.1` is the correctly rounded product with the double 0.1.
 ///   - x.backend().data() is the mpfr_t: MPFR functions may be called on it directly (they write
 ///     at the destination's own precision, MPFR's rule).
+///   - New numbers reuse the limbs of numbers destroyed in the same thread (MpfrLimbCache), so a
+///     temporary costs no malloc/free.
 /// MPFR's own state (exponent range, flags, the caches of mpfr_const_pi and friends) is per
 /// thread in Debian's build (mpfr_buildopt_tls_p()), so threads at different precisions do not
 /// share anything mutable.
@@ -37,6 +39,8 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
+#include <utility>
 
 #include <mpfr.h>
 
