@@ -200,6 +200,78 @@ TEST(MpfrPrecision, TheGuardRejectsImpossiblePrecisions) {
   EXPECT_EQ(mpfr_working_bits(), kMpfrDefaultBits);
 }
 
+/// Every function the library calls goes to MPFR (correctly rounded at the working precision),
+/// not to Boost.Math's generic code.
+TEST(MpfrPrecision, FunctionsAreMpfrsCorrectlyRoundedOnes) {
+  MpfrPrecisionGuard guard(200);
+  const Mpfr x("0.7390851332151606416553120876738734040134117589007574649656806357732846548835475945993761069317"),
+      y("-2.5");
+  const auto expect_mpfr = [](const Mpfr& got, auto&& f, const char* what) {
+    mpfr_t want;
+    mpfr_init2(want, 200);
+    f(want);
+    EXPECT_EQ(precision_of(got), 200) << what;
+    EXPECT_TRUE(mpfr_equal_p(got.backend().data(), want)) << what << ": " << to_decimal_string(got);
+    mpfr_clear(want);
+  };
+  const mpfr_srcptr a = x.backend().data(), b = y.backend().data();
+#define KIRCHHOFF_EXPECT_UNARY(f) expect_mpfr(f(x), [&](mpfr_ptr w) { mpfr_##f(w, a, MPFR_RNDN); }, #f)
+  KIRCHHOFF_EXPECT_UNARY(sqrt);
+  KIRCHHOFF_EXPECT_UNARY(cbrt);
+  KIRCHHOFF_EXPECT_UNARY(exp);
+  KIRCHHOFF_EXPECT_UNARY(log);
+  KIRCHHOFF_EXPECT_UNARY(log1p);
+  KIRCHHOFF_EXPECT_UNARY(expm1);
+  KIRCHHOFF_EXPECT_UNARY(log2);
+  KIRCHHOFF_EXPECT_UNARY(log10);
+  KIRCHHOFF_EXPECT_UNARY(sin);
+  KIRCHHOFF_EXPECT_UNARY(cos);
+  KIRCHHOFF_EXPECT_UNARY(tan);
+  KIRCHHOFF_EXPECT_UNARY(asin);
+  KIRCHHOFF_EXPECT_UNARY(acos);
+  KIRCHHOFF_EXPECT_UNARY(atan);
+  KIRCHHOFF_EXPECT_UNARY(sinh);
+  KIRCHHOFF_EXPECT_UNARY(cosh);
+  KIRCHHOFF_EXPECT_UNARY(tanh);
+  KIRCHHOFF_EXPECT_UNARY(asinh);
+  KIRCHHOFF_EXPECT_UNARY(atanh);
+#undef KIRCHHOFF_EXPECT_UNARY
+  expect_mpfr(abs(y), [&](mpfr_ptr w) { mpfr_abs(w, b, MPFR_RNDN); }, "abs");
+  expect_mpfr(fabs(y), [&](mpfr_ptr w) { mpfr_abs(w, b, MPFR_RNDN); }, "fabs");
+  expect_mpfr(floor(y), [&](mpfr_ptr w) { mpfr_floor(w, b); }, "floor");
+  expect_mpfr(ceil(y), [&](mpfr_ptr w) { mpfr_ceil(w, b); }, "ceil");
+  expect_mpfr(trunc(y), [&](mpfr_ptr w) { mpfr_trunc(w, b); }, "trunc");
+  expect_mpfr(round(y), [&](mpfr_ptr w) { mpfr_round(w, b); }, "round");  // -3: away from zero
+  expect_mpfr(atan2(y, x), [&](mpfr_ptr w) { mpfr_atan2(w, b, a, MPFR_RNDN); }, "atan2");
+  expect_mpfr(pow(x, y), [&](mpfr_ptr w) { mpfr_pow(w, a, b, MPFR_RNDN); }, "pow");
+  expect_mpfr(pow(x, 7), [&](mpfr_ptr w) { mpfr_pow_si(w, a, 7, MPFR_RNDN); }, "pow int");
+  expect_mpfr(fmod(y, x), [&](mpfr_ptr w) { mpfr_fmod(w, b, a, MPFR_RNDN); }, "fmod");
+  expect_mpfr(x * 0.1, [&](mpfr_ptr w) { mpfr_mul_d(w, a, 0.1, MPFR_RNDN); }, "x * 0.1");
+  expect_mpfr(1 - x, [&](mpfr_ptr w) { mpfr_si_sub(w, 1, a, MPFR_RNDN); }, "1 - x");
+  expect_mpfr(3 / x, [&](mpfr_ptr w) { mpfr_si_div(w, 3, a, MPFR_RNDN); }, "3 / x");
+  expect_mpfr(ldexp(x, -70), [&](mpfr_ptr w) { mpfr_mul_2si(w, a, -70, MPFR_RNDN); }, "ldexp");
+  int e = 0;
+  const Mpfr m = frexp(y, &e);
+  EXPECT_EQ(e, 2);
+  EXPECT_EQ(m, Mpfr("-0.625"));
+  const auto [s, c] = sincos(x);
+  expect_mpfr(s, [&](mpfr_ptr w) { mpfr_sin(w, a, MPFR_RNDN); }, "sincos: sin");
+  expect_mpfr(c, [&](mpfr_ptr w) { mpfr_cos(w, a, MPFR_RNDN); }, "sincos: cos");
+  EXPECT_EQ(lround(y), -3);
+  EXPECT_EQ(y.convert_to<long long>(), -2);  // toward zero
+  EXPECT_EQ(static_cast<int>(Mpfr(7.9)), 7);
+  EXPECT_EQ(x.convert_to<double>(), mpfr_get_d(a, MPFR_RNDN));
+  EXPECT_EQ(x.convert_to<long double>(), mpfr_get_ld(a, MPFR_RNDN));
+  EXPECT_TRUE(isfinite(x));
+  EXPECT_TRUE(isnan(std::numeric_limits<Mpfr>::quiet_NaN()));
+  EXPECT_FALSE(isfinite(std::numeric_limits<Mpfr>::infinity()));
+  EXPECT_FALSE(std::numeric_limits<Mpfr>::quiet_NaN() == std::numeric_limits<Mpfr>::quiet_NaN());
+  EXPECT_TRUE(x < 1 && x > 0.5 && y <= -2.5 && y == -2.5 && x != y && -y >= 2);
+  EXPECT_EQ(y.str(3, std::ios_base::scientific), "-2.500e+00");
+  EXPECT_EQ(y.str(2, std::ios_base::fixed), "-2.50");
+  EXPECT_EQ(y.str(), "-2.5");
+}
+
 TEST(MpfrPrecision, DecimalTextRoundTripsEveryBit) {
   for (int bits : {24, 113, 256, 1023}) {
     MpfrPrecisionGuard guard(bits);
