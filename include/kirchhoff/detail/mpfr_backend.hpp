@@ -77,7 +77,7 @@ inline mpfr_prec_t& mpfr_thread_precision() noexcept {
 /// same size instead of a free and a malloc (a fifth of the time of a 256-bit state evaluation
 /// went to mpfr_init2 and mpfr_clear): a few stacks, one per limb count. A number destroyed in
 /// another thread than the one that made it goes to that thread's cache (the limbs come from
-/// GMP's allocator either way). At thread exit the cache is freed and closed.
+/// GMP's allocator either way). At thread exit the cache is freed and closed (MpfrLimbCacheCleaner).
 struct MpfrLimbCache {
   static constexpr int kSizes = 4;
   static constexpr int kDepth = 32;
@@ -116,11 +116,14 @@ inline MpfrLimbCache& mpfr_limb_cache() noexcept {
   return cache;
 }
 
+/// At thread exit: frees the cached limbs, and MPFR's own caches of this thread (mpfr_const_pi,
+/// atan's tables, ...), which MPFR keeps per thread and would otherwise leak with each thread.
 struct MpfrLimbCacheCleaner {
   ~MpfrLimbCacheCleaner() {
     MpfrLimbCache& cache = mpfr_limb_cache();
     cache.closed = true;
     cache.clear();
+    mpfr_free_cache2(MPFR_FREE_LOCAL_CACHE);
   }
 };
 
