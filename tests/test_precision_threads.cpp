@@ -52,8 +52,8 @@ void run_concurrently(const std::vector<std::function<void()>>& tasks) {
   {
     std::lock_guard<std::mutex> lock(mutex);
     released = true;
+    go.notify_all();
   }
-  go.notify_all();
   for (std::thread& t : threads) t.join();
 }
 
@@ -166,8 +166,8 @@ TEST(MpfrPrecision, AGuardChangesOnlyItsOwnThread) {
     {
       std::lock_guard<std::mutex> lock(mutex);
       stage = 1;
+      cv.notify_all();
     }
-    cv.notify_all();
     std::unique_lock<std::mutex> lock(mutex);
     cv.wait(lock, [&] { return stage == 2; });
     other_thread_bits = mpfr_working_bits();
@@ -185,8 +185,8 @@ TEST(MpfrPrecision, AGuardChangesOnlyItsOwnThread) {
     }
     EXPECT_EQ(mpfr_working_bits(), 200);
     stage = 2;
+    cv.notify_all();
   }
-  cv.notify_all();
   other.join();
   EXPECT_EQ(fresh_thread_bits, kMpfrDefaultBits);
   EXPECT_EQ(other_thread_bits, 512);
