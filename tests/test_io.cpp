@@ -481,6 +481,18 @@ TEST_F(Program, BadInputExitsTwoWithOneLineNamingTheField) {
   expect_bad_input("solve " + write("d1.json", with(kPaperProblem, "/left/d1", {0, 0, 2}).dump()), "left.d1");
 }
 
+/// solve --digits raises the precision until the unknowns and the ends hold the digits asked for;
+/// the result says at which precision and carries estimated_digits for every unknown.
+TEST_F(Program, SolveDigitsRaisesThePrecision) {
+  const ProgramRun r = run("solve " + write("paper.json", kPaperProblem.dump()) + " --digits 40 --json");
+  EXPECT_EQ(r.status, 0);
+  const json document = json::parse(r.out);
+  EXPECT_GT(document["precision_bits"].get<int>(), 133);  // 40 digits need > 133 bits
+  for (const char* name : {"M3", "P"}) EXPECT_GE(document["estimated_digits"][name].get<double>(), 40) << name;
+  EXPECT_TRUE(document["warnings"].empty());
+  expect_bad_input("solve " + write("paper.json", kPaperProblem.dump()) + " --digits 0", "--digits");
+}
+
 TEST_F(Program, SolveReportsTheFrameAdjustmentAndRefusesAFrameOff1e11) {
   const ProgramRun run_1e13 = run("solve " + write("frame13.json", kHalfCircleFrameOff1e13.dump()) + " --json");
   EXPECT_EQ(run_1e13.status, 0);
