@@ -71,7 +71,7 @@ const char* const kOutputNames[kOutputs] = {"z",   "1-z", "1+z", "alpha", "gamma
                                             "d3x", "d3y", "d3z", "Mx",    "My",    "Mz",  "(unused)"};
 bool relative_output(int k) { return k == 1 || k == 2; }
 
-/// x exactly, at the current default precision (which must hold x's bits).
+/// x exactly, at the working precision (which must hold x's bits).
 Mpfr exact(const Mpfr& x) {
   Mpfr r;
   mpfr_set(r.backend().data(), x.backend().data(), MPFR_RNDN);
@@ -89,7 +89,7 @@ Mpfr exact(const Binary128& x) {
   return Mpfr(hi) + Mpfr(mid) + Mpfr(Binary128(rest - mid).convert_to<double>());
 }
 
-/// The outputs of a closed-form state, exactly, at the current default precision.
+/// The outputs of a closed-form state, exactly, at the working precision.
 template <class T>
 std::vector<Mpfr> closed_form_outputs(const RodState<T>& st) {
   std::vector<Mpfr> o{exact(st.z), exact(st.one_minus_z), exact(st.one_plus_z), exact(st.alpha), exact(st.gamma)};

@@ -22,7 +22,7 @@
 namespace kirchhoff {
 namespace {
 
-/// x exactly as an Mpfr of the current default precision (>= 2 x 113 bits for Binary128).
+/// x exactly as an Mpfr of the working precision (>= 2 x 113 bits for Binary128).
 Mpfr exact_mpfr(const Mpfr& x) { return Mpfr(x); }
 Mpfr exact_mpfr(const Binary128& x) {
   const double hi = x.convert_to<double>();
