@@ -37,6 +37,7 @@
 #include <cstdint>  // before mpfr.h: mpfr_get_sj / mpfr_set_sj
 #include <ios>
 #include <limits>
+#include <new>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -60,7 +61,8 @@ namespace detail {
 
 // The library is built position-independent: without this, every access of a thread_local goes
 // through __tls_get_addr (4 % of a 256-bit state evaluation). Initial-exec is the model of a
-// library linked into the program (or loaded with it), which is how kirchhoff is used.
+// library linked into the program or loaded with it; the thread-local data here are three words,
+// which glibc's reserve of static TLS also holds for a library loaded later (dlopen).
 #if defined(__GNUC__) && !defined(__INTEL_COMPILER)
 #define KIRCHHOFF_TLS_MODEL __attribute__((tls_model("initial-exec")))
 #else
@@ -78,17 +80,16 @@ inline mpfr_prec_t& mpfr_thread_precision() noexcept {
 /// went to mpfr_init2 and mpfr_clear): a few stacks, one per limb count. A number destroyed in
 /// another thread than the one that made it goes to that thread's cache (the limbs come from
 /// GMP's allocator either way). At thread exit the cache is freed and closed (MpfrLimbCacheCleaner).
+/// A number of another limb count while four others are cached, or past 32 of one count, is freed.
 struct MpfrLimbCache {
   static constexpr int kSizes = 4;
   static constexpr int kDepth = 32;
   struct Stack {
-    long limbs;  ///< limb count of the numbers in this stack
-    int count;
+    long limbs = 0;  ///< limb count of the numbers in this stack
+    int count = 0;
     __mpfr_struct slots[kDepth];
   };
   Stack stacks[kSizes];
-  bool registered;  ///< the thread-exit cleaner exists
-  bool closed;      ///< the thread is exiting: free instead of caching
 
   static long limbs_of(mpfr_prec_t p) noexcept { return static_cast<long>((p - 1) / GMP_NUMB_BITS) + 1; }
 
@@ -103,51 +104,70 @@ struct MpfrLimbCache {
     }
     return false;
   }
-  /// Keeps x's limbs for later (x is then empty); false if there is no room (free x instead).
-  bool give(mpfr_ptr x) noexcept;
-  void clear() noexcept {
+  /// Keeps x's limbs for later (x must not be used again); false if there is no room.
+  bool give(mpfr_ptr x) noexcept {
+    const long n = limbs_of(mpfr_get_prec(x));
+    Stack* empty = nullptr;
+    for (Stack& s : stacks) {
+      if (s.count > 0 && s.limbs == n) {
+        if (s.count == kDepth) return false;
+        s.slots[s.count++] = *x;
+        return true;
+      }
+      if (s.count == 0 && !empty) empty = &s;
+    }
+    if (!empty) return false;
+    empty->limbs = n;
+    empty->slots[empty->count++] = *x;
+    return true;
+  }
+  ~MpfrLimbCache() {
     for (Stack& s : stacks)
       while (s.count > 0) mpfr_clear(&s.slots[--s.count]);
   }
 };
 
-inline MpfrLimbCache& mpfr_limb_cache() noexcept {
-  thread_local MpfrLimbCache cache KIRCHHOFF_TLS_MODEL{};  // trivial: no guard, valid until thread exit
-  return cache;
+/// The thread's cache (made at its first destroyed number) and whether the thread is exiting.
+/// Two words of thread-local storage, so that initial-exec fits even a library loaded late.
+struct MpfrLimbCacheSlot {
+  MpfrLimbCache* cache;
+  bool closed;
+};
+inline MpfrLimbCacheSlot& mpfr_limb_cache_slot() noexcept {
+  thread_local MpfrLimbCacheSlot slot KIRCHHOFF_TLS_MODEL{};  // trivial: no guard, valid until thread exit
+  return slot;
 }
 
 /// At thread exit: frees the cached limbs, and MPFR's own caches of this thread (mpfr_const_pi,
 /// atan's tables, ...), which MPFR keeps per thread and would otherwise leak with each thread.
+/// Numbers destroyed after it (other thread_locals, statics) are freed directly.
 struct MpfrLimbCacheCleaner {
   ~MpfrLimbCacheCleaner() {
-    MpfrLimbCache& cache = mpfr_limb_cache();
-    cache.closed = true;
-    cache.clear();
+    MpfrLimbCacheSlot& slot = mpfr_limb_cache_slot();
+    slot.closed = true;
+    delete slot.cache;
+    slot.cache = nullptr;
     mpfr_free_cache2(MPFR_FREE_LOCAL_CACHE);
   }
 };
 
-inline bool MpfrLimbCache::give(mpfr_ptr x) noexcept {
-  if (closed) return false;
-  if (!registered) {
-    registered = true;
-    thread_local MpfrLimbCacheCleaner cleaner;  // destroyed at thread exit, frees what is cached
+/// x becomes a cached number of precision p; false if the thread has none of its size.
+inline bool mpfr_cache_take(mpfr_ptr x, mpfr_prec_t p) noexcept {
+  MpfrLimbCache* cache = mpfr_limb_cache_slot().cache;
+  return cache != nullptr && cache->take(x, p);
+}
+
+/// Keeps x's limbs in the thread's cache; false if they must be freed (no room, thread exiting).
+inline bool mpfr_cache_give(mpfr_ptr x) noexcept {
+  MpfrLimbCacheSlot& slot = mpfr_limb_cache_slot();
+  if (slot.cache == nullptr) {
+    if (slot.closed) return false;
+    slot.cache = new (std::nothrow) MpfrLimbCache;
+    if (slot.cache == nullptr) return false;
+    thread_local MpfrLimbCacheCleaner cleaner;  // once per thread: destroyed at its exit
     (void)cleaner;
   }
-  const long n = limbs_of(mpfr_get_prec(x));
-  Stack* empty = nullptr;
-  for (Stack& s : stacks) {
-    if (s.count > 0 && s.limbs == n) {
-      if (s.count == kDepth) return false;
-      s.slots[s.count++] = *x;
-      return true;
-    }
-    if (s.count == 0 && !empty) empty = &s;
-  }
-  if (!empty) return false;
-  empty->limbs = n;
-  empty->slots[empty->count++] = *x;
-  return true;
+  return slot.cache->give(x);
 }
 
 /// An MPFR number whose new values take the calling thread's working precision (file comment).
@@ -190,7 +210,7 @@ class MpfrBackend {
   MpfrBackend(const char* s) { init(mpfr_thread_precision()), set(s); }
 
   ~MpfrBackend() {
-    if (!empty() && !mpfr_limb_cache().give(m_data)) mpfr_clear(m_data);
+    if (!empty() && !mpfr_cache_give(m_data)) mpfr_clear(m_data);
   }
 
   /// Takes o's value and precision.
@@ -271,7 +291,7 @@ class MpfrBackend {
   MpfrBackend(mpfr_prec_t bits, Uninitialised) { init(bits); }
 
   void init(mpfr_prec_t bits) {
-    if (!mpfr_limb_cache().take(m_data, bits)) mpfr_init2(m_data, bits);
+    if (!mpfr_cache_take(m_data, bits)) mpfr_init2(m_data, bits);
   }
   /// Makes *this a number at the working precision (its value is overwritten next).
   void reset() {
