@@ -24,6 +24,10 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(MPFR REQUIRED IMPORTED_TARGET mpfr)
 find_library(GMP_LIBRARY gmp REQUIRED)
 find_library(QUADMATH_LIBRARY NAMES quadmath libquadmath.so.0 REQUIRED)
+# Arb: the fast MPFR path's atan2 and sin-cos (src/mpfr_fast.cpp); also the tests' oracle.
+find_library(ARB_LIBRARY NAMES flint-arb arb REQUIRED)
+find_library(FLINT_LIBRARY flint REQUIRED)
+find_path(ARB_INCLUDE_DIR arb.h PATH_SUFFIXES flint REQUIRED)
 
 # Warnings as errors in the project's own code only.
 # -Wno-restrict: GCC 12 false positive inside Boost.Multiprecision's mpfr str() (inlined into our code).

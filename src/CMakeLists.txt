@@ -4,6 +4,7 @@ add_library(kirchhoff_lib
   solver.cpp
   problem.cpp
   ivp_gsl.cpp
+  mpfr_fast.cpp
 )
 add_library(kirchhoff::kirchhoff ALIAS kirchhoff_lib)
 set_target_properties(kirchhoff_lib PROPERTIES OUTPUT_NAME kirchhoff EXPORT_NAME kirchhoff
@@ -15,6 +16,10 @@ target_compile_features(kirchhoff_lib PUBLIC cxx_std_20)
 target_link_libraries(kirchhoff_lib PUBLIC
   Eigen3::Eigen Boost::headers Ceres::ceres GSL::gsl PkgConfig::MPFR ${GMP_LIBRARY} ${QUADMATH_LIBRARY})
 target_compile_options(kirchhoff_lib PRIVATE ${KIRCHHOFF_WARNINGS})
+# Arb (Debian's libflint-arb): the elementary functions of the fast MPFR path, in mpfr_fast.cpp
+# only (its headers are not needed by users of the library; the libraries are linked).
+target_include_directories(kirchhoff_lib PRIVATE ${ARB_INCLUDE_DIR})
+target_link_libraries(kirchhoff_lib PUBLIC ${ARB_LIBRARY} ${FLINT_LIBRARY})
 install(TARGETS kirchhoff_lib EXPORT kirchhoffTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 

@@ -19,11 +19,13 @@ namespace kirchhoff::bench_cases {
 
 namespace {
 
-/// ClosedFormRod<T>::state(L) on the paper's rod; `bits` > 0 runs Mpfr at that precision.
+/// ClosedFormRod<T>::state(L) on the paper's rod; `bits` > 0 runs Mpfr at that precision, with
+/// the given engine (MpfrEngine::carlson: the generic Carlson path with MPFR's atan and sin_cos).
 template <class T>
-void eval_at_length(benchmark::State& state, int bits) {
+void eval_at_length(benchmark::State& state, int bits, MpfrEngine engine = MpfrEngine::fast) {
   std::optional<MpfrPrecisionGuard> precision;
   if (bits > 0) precision.emplace(bits);
+  const MpfrEngineGuard engine_guard(engine);
   const ClosedFormRod<T> rod(paper_rod_parameters<T>());
   const T length = to_scalar<T>(kPaperLength);
   for (auto _ : state) {
@@ -115,8 +117,16 @@ void ceres_stage_double(benchmark::State& state) {
 void register_core_benchmarks() {
   benchmark::RegisterBenchmark("eval_at_L/double", [](benchmark::State& s) { eval_at_length<double>(s, 0); })
       ->Unit(benchmark::kNanosecond);
-  benchmark::RegisterBenchmark("eval_at_L/mpfr256", [](benchmark::State& s) { eval_at_length<Mpfr>(s, 256); })
-      ->Unit(benchmark::kNanosecond);
+  // Each MPFR precision twice: the fast engine (theta series, Arb's atan2 / sin_cos) and the
+  // Carlson path (the generic one, as before the fast engine), so that their ratio is measured in one run.
+  for (const int bits : {256, 1024}) {
+    const std::string name = "eval_at_L/mpfr" + std::to_string(bits);
+    benchmark::RegisterBenchmark(name.c_str(), [bits](benchmark::State& s) { eval_at_length<Mpfr>(s, bits); })
+        ->Unit(benchmark::kNanosecond);
+    benchmark::RegisterBenchmark((name + "_carlson").c_str(), [bits](benchmark::State& s) {
+      eval_at_length<Mpfr>(s, bits, MpfrEngine::carlson);
+    })->Unit(benchmark::kNanosecond);
+  }
 #ifdef KIRCHHOFF_BENCH_HAS_SHOOTING
   benchmark::RegisterBenchmark("shoot_at_L/rk8pd_1e-12", shoot_at_length)->Unit(benchmark::kNanosecond);
 #endif

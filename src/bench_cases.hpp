@@ -7,6 +7,7 @@
 
 #include "kirchhoff/closed_form.hpp"
 #include "kirchhoff/decimal.hpp"
+#include "kirchhoff/detail/mpfr_fast.hpp"
 
 namespace kirchhoff::bench_cases {
 
@@ -20,8 +21,8 @@ RodParameters<T> paper_rod_parameters() {
                           to_scalar<T>(Decimal("-0.374", -0.374)),    T(0), T(0), T(0)};
 }
 
-/// Registers with Google Benchmark (times in nanoseconds): eval_at_L/double, eval_at_L/mpfr256
-/// (ClosedFormRod<T>::state(L)) and, once include/kirchhoff/shooting.hpp provides it,
+/// Registers with Google Benchmark (times in nanoseconds): eval_at_L/double, eval_at_L/mpfr256,
+/// eval_at_L/mpfr1024 and their _carlson twins (ClosedFormRod<T>::state(L)) and, once include/kirchhoff/shooting.hpp provides it,
 /// shoot_at_L/rk8pd_1e-12. Repetitions and the minimum time are left to the caller's flags.
 void register_core_benchmarks();
 

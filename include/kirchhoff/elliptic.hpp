@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "kirchhoff/detail/carlson.hpp"
+#include "kirchhoff/detail/mpfr_fast.hpp"
 #include "kirchhoff/scalar.hpp"
 
 namespace kirchhoff {
@@ -39,6 +40,9 @@ struct ReducedJacobi {
   long period = 0;
   T r;
   JacobiValues<T> at_r;
+  /// sin and cos of v = pi r / (2K) (the argument of the theta functions); 0 and 1 when not
+  /// periodic.
+  T sin_v{0}, cos_v{1};
   /// The values at u itself.
   JacobiValues<T> at_u() const {
     const T sign = (period % 2 == 0) ? T(1) : T(-1);
@@ -90,6 +94,8 @@ class EllipticModulus {
   const T& kprime() const { return kprime_; }
   /// Complete D(m) = (K - E)/m; only when periodic().
   const T& D() const { return D_; }
+  /// AGM(1, k') = pi / (2K); only when periodic().
+  const T& agm() const { return agm_; }
 
   /// sn, cn, dn at u, reduced to |r| <= K.
   ReducedJacobi<T> reduce(const T& u) const {
@@ -112,7 +118,7 @@ class EllipticModulus {
       --out.period;
       out.r += 2 * K_;
     }
-    out.at_r = sncndn_near(out.r);
+    out.at_r = sncndn_near(out.r, &out.sin_v, &out.cos_v);
     return out;
   }
 
@@ -122,7 +128,7 @@ class EllipticModulus {
   T am(const T& u) const {
     using std::atan2;
     const ReducedJacobi<T> j = reduce(u);
-    return T(static_cast<double>(j.period)) * ScalarTraits<T>::pi() + atan2(j.at_r.sn, j.at_r.cn);
+    return T(static_cast<double>(j.period)) * ScalarTraits<T>::pi() + detail::fast_atan2(j.at_r.sn, j.at_r.cn);
   }
 
  private:
@@ -134,11 +140,13 @@ class EllipticModulus {
   }
 
   /// Bulirsch's sncndn for |u| <= K: descending Landen back-recursion on cot(agm u).
-  JacobiValues<T> sncndn_near(const T& u) const {
+  JacobiValues<T> sncndn_near(const T& u, T* sin_v = nullptr, T* cos_v = nullptr) const {
     using std::cos;
     using std::sin;
     using std::sqrt;
-    auto [sn, cn] = sincos(T(u * agm_));
+    auto [sn, cn] = detail::fast_sincos(T(u * agm_));
+    if (sin_v) *sin_v = sn;
+    if (cos_v) *cos_v = cn;
     T dn(1);
     if (sn == 0) return {sn, cn, dn};
     T a = cn / sn;
@@ -187,7 +195,7 @@ ReducedAmplitude<T> reduce_amplitude(const T& phi) {
     --j;
     r += pi;
   }
-  const auto [sin_r, cos_r] = sincos(r);
+  const auto [sin_r, cos_r] = detail::fast_sincos(r);
   return {j, sin_r, cos_r};
 }
 

@@ -21,6 +21,7 @@ constexpr const char* kMinSecondsPerRepetition = "0.05";
 
 struct BenchOptions {
   bool json = false;
+  std::string filter;  ///< Google Benchmark's --benchmark_filter (a regular expression); empty: all
 };
 
 /// Keeps the median aggregate of every benchmark and prints nothing.
@@ -54,7 +55,9 @@ int run_bench(const BenchOptions& options) {
   std::string repetitions = "--benchmark_repetitions=" + std::to_string(kRepetitions);
   std::string min_time = std::string("--benchmark_min_time=") + kMinSecondsPerRepetition;
   std::string aggregates = "--benchmark_report_aggregates_only=true";
-  std::vector<char*> argv{program.data(), repetitions.data(), min_time.data(), aggregates.data(), nullptr};
+  std::string filter = "--benchmark_filter=" + (options.filter.empty() ? std::string(".") : options.filter);
+  std::vector<char*> argv{program.data(), repetitions.data(), min_time.data(), aggregates.data(), filter.data(),
+                          nullptr};
   int argc = static_cast<int>(argv.size()) - 1;
   benchmark::Initialize(&argc, argv.data());
   bench_cases::register_core_benchmarks();
@@ -79,6 +82,7 @@ Command add_bench_command(CLI::App& app) {
   auto options = std::make_shared<BenchOptions>();
   CLI::App* command = app.add_subcommand("bench", "in-process timings of the core operations (medians)");
   add_json_flag(*command, options->json);
+  command->add_option("--benchmark_filter", options->filter, "run only the benchmarks whose name matches this regex");
   return {command, [options] { return run_reporting_errors(options->json, [&] { return run_bench(*options); }); }};
 }
 

@@ -1,0 +1,103 @@
+#pragma once
+/// The fast MPFR path: which engine a thread uses, and elementary functions for Mpfr that cost a
+/// tenth of MPFR's own (compiled in src/mpfr_fast.cpp on Arb's arb_atan2 / arb_sin_cos).
+///
+/// MpfrEngine::fast (the default): the closed form takes its incomplete integrals from theta
+/// series (closed_form.hpp, ThetaSeries) where they apply, and atan2 / sin-cos from Arb.
+/// MpfrEngine::carlson: the generic path for every scalar (Carlson duplication, MPFR's atan,
+/// sin_cos), kept for comparison (bench case eval_at_L/mpfr256_carlson) and as the reference of
+/// the tests. The choice is per thread and read when a ClosedFormRod is built and at each call of
+/// the functions below.
+///
+/// Accuracy: Arb evaluates at the working precision + 32 bits and the midpoint is rounded once to
+/// the working precision of the result (the precision of the Mpfr it is written to), so the error
+/// is at most 1/2 ulp + 2^-30 ulp.
+
+#include <type_traits>
+#include <utility>
+
+#include "kirchhoff/scalar.hpp"
+
+namespace kirchhoff {
+
+enum class MpfrEngine { fast, carlson };
+
+namespace detail {
+inline MpfrEngine& mpfr_engine_ref() {
+  thread_local MpfrEngine engine = MpfrEngine::fast;
+  return engine;
+}
+/// atan2(y, x) into out, at the precision of out.
+void mpfr_fast_atan2(mpfr_ptr out, mpfr_srcptr y, mpfr_srcptr x);
+/// sin(x), cos(x) into s, c, at the precision of s and c.
+void mpfr_fast_sin_cos(mpfr_ptr s, mpfr_ptr c, mpfr_srcptr x);
+}  // namespace detail
+
+/// The engine of this thread.
+inline MpfrEngine mpfr_engine() { return detail::mpfr_engine_ref(); }
+
+/// Sets the engine of this thread for the life of this object.
+class MpfrEngineGuard {
+ public:
+  explicit MpfrEngineGuard(MpfrEngine engine) : saved_(detail::mpfr_engine_ref()) {
+    detail::mpfr_engine_ref() = engine;
+  }
+  ~MpfrEngineGuard() { detail::mpfr_engine_ref() = saved_; }
+  MpfrEngineGuard(const MpfrEngineGuard&) = delete;
+  MpfrEngineGuard& operator=(const MpfrEngineGuard&) = delete;
+
+ private:
+  MpfrEngine saved_;
+};
+
+namespace detail {
+
+/// True for Mpfr on the fast engine.
+template <class T>
+bool use_fast_mpfr() {
+  if constexpr (std::is_same_v<T, Mpfr>) {
+    return mpfr_engine() == MpfrEngine::fast;
+  } else {
+    return false;
+  }
+}
+
+/// atan2(y, x): Arb for Mpfr on the fast engine, else the scalar's own.
+template <class T>
+T fast_atan2(const T& y, const T& x) {
+  if constexpr (std::is_same_v<T, Mpfr>) {
+    if (use_fast_mpfr<T>()) {
+      Mpfr out;
+      mpfr_fast_atan2(out.backend().data(), y.backend().data(), x.backend().data());
+      return out;
+    }
+  }
+  using std::atan2;
+  return atan2(y, x);
+}
+
+/// sin(x), cos(x): Arb for Mpfr on the fast engine, else sincos() of scalar.hpp.
+template <class T>
+std::pair<T, T> fast_sincos(const T& x) {
+  if constexpr (std::is_same_v<T, Mpfr>) {
+    if (use_fast_mpfr<T>()) {
+      Mpfr s, c;
+      mpfr_fast_sin_cos(s.backend().data(), c.backend().data(), x.backend().data());
+      return {s, c};
+    }
+  }
+  return sincos(x);
+}
+
+/// atan(x) = atan2(x, 1).
+template <class T>
+T fast_atan(const T& x) {
+  if constexpr (std::is_same_v<T, Mpfr>) {
+    if (use_fast_mpfr<T>()) return fast_atan2(x, T(1));
+  }
+  using std::atan;
+  return atan(x);
+}
+
+}  // namespace detail
+}  // namespace kirchhoff
