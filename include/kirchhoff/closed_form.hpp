@@ -133,25 +133,8 @@ class ClosedFormRod {
   T N_{0}, one_minus_N_{0};  ///< A&S 17.7.15's characteristic for I2
   T pi2_c1_{0}, pi2_c2_{1}, pi2_c3_{0}, sqrt_nu_N_{0};  ///< its coefficients
   T cpl_pix1_, cpl_pi2_;     ///< complete RJ(0, m1, 1, 1 - n1)/3 and complete Pi(n2)
-  /// The incomplete integrals at |r| <= K as theta series (the fast MPFR path): each a multiple
-  /// of r (from the complete integral) plus a periodic part in v = pi r / (2K),
-  ///   D(am r) = r D/K - Z(r)/m,          Z(r) = (pi/2K) theta4'(v) / theta4(v),
-  ///   Pi(n1; am r) = r Pi(n1)/K + sqrt(n1 / ((n1 - m)(1 - n1))) arg theta3(v + i b1),
-  ///   Pi(n2; am r) = r Pi(n2)/K + sqrt(nu / ((m + nu)(1 + nu))) arg theta4(v + i b2),
-  /// (Jacobi's Pi(u, a) = u Z(a) + ln(Theta(u - a)/Theta(u + a))/2 with n1 = m sn^2(K + i B1),
-  /// n2 = m sn^2(i B2), b = pi B/(2K); the arguments are continuous and 0 at v = 0 and +-pi/2 for
-  /// |v| <= pi/2). The theta series converge like q^(n^2 - n), q the nome: used for q <= 1/2
-  /// (m1 >~ 1e-5), 1 - n1 >= 2^-10 and nu <= 2^10, where no term of the sums cancels by more than
-  /// ~10 bits; elsewhere (and for every scalar but Mpfr) the Carlson loop.
-  struct ThetaSeries {
-    bool active = false;
-    T lin_D, lin_1, lin_2;        ///< D/K, (Pi(n1) - K)/(n1 K), Pi(n2)/K
-    T per_1, per_2;               ///< coefficients of the arguments: 1/sqrt(n1 (n1 - m)(1 - n1)), c3
-    std::vector<T> t4, z4;        ///< theta4(v) = 1 + sum t4_n cos 2nv; Z/m = sum z4_n sin 2nv / theta4
-    std::vector<T> c1, s1, c2, s2;  ///< theta3(v + i b1) = 1 + sum c1_n cos 2nv - i s1_n sin 2nv; theta4(v + i b2) likewise
-  };
-  void build_theta_series();
-  ThetaSeries theta_;
+  /// The incomplete integrals by theta series (the fast MPFR path; inactive elsewhere).
+  ThetaIntegrals<T> theta_;
   Phase phase0_;             ///< phase at u0
   Vec3<T> M0_, d10_, d20_, d30_;  ///< M(0) and the frame at s = 0 in XYZ (for the position)
   EllipticModulus<T> modulus_;
@@ -439,7 +422,14 @@ ClosedFormRod<T>::ClosedFormRod(const RodParameters<T>& parameters)
   } else {
     cpl_pix1_ = cpl_pi2_ = T(0);
   }
-  if (detail::use_fast_mpfr<T>() && modulus_.periodic() && !stationary_) build_theta_series();
+  if (detail::use_fast_mpfr<T>() && modulus_.periodic() && !stationary_) {
+    using Theta = ThetaIntegrals<T>;
+    // n1 - m = (z2 - z1)(z3 - 1) / ((1 - z1)(z3 - z1)) >= 0, from root differences.
+    const T n1 = r.z2_minus_z1 / r.one_minus_z1;
+    const typename Theta::Circular circular{n1, one_minus_n1_, T(n1 * r.F_z3_minus_one / r.F_z3_minus_z1), cpl_pix1_};
+    const typename Theta::Negative negative{nu, cpl_pi2_};
+    theta_ = Theta(modulus_, is_zero(A_) ? nullptr : &circular, is_zero(B_) ? nullptr : &negative);
+  }
   phase0_ = phase(u0_);
 
   // M(0) and d3(0) for the position formulas.
@@ -449,92 +439,6 @@ ClosedFormRod<T>::ClosedFormRod(const RodParameters<T>& parameters)
   d10_ = s0.d1;
   d20_ = s0.d2;
   d30_ = s0.d3;
-}
-
-template <class T>
-void ClosedFormRod<T>::build_theta_series() {
-  if constexpr (std::is_same_v<T, Mpfr>) {
-  using std::abs;
-  using std::exp;
-  using std::sqrt;
-  const CubicRoots<T>& r = roots_;
-  const T eps = ScalarTraits<T>::epsilon();
-  const T &m = r.m, &m1 = r.m1, &agm = modulus_.agm(), &K = modulus_.K();
-  if (!(m > 0)) return;
-  // The nome q = exp(-pi K'/K), K'/K = AGM(1, k') / AGM(1, k).
-  T a(1), b = sqrt(m);
-  const T tol = sqrt(eps);
-  for (int i = 0; i < 64 && abs(a - b) > tol * a; ++i) {
-    const T next = (a + b) / 2;
-    b = sqrt(a * b);
-    a = next;
-  }
-  const T agm_complement = (a + b) / 2;
-  const T q = exp(-ScalarTraits<T>::pi() * agm / agm_complement);
-  if (!(q <= T(0.5))) return;
-  const bool need1 = !is_zero(A_), need2 = !is_zero(B_) && !is_zero(pi2_c3_);
-  const T n1 = r.z2_minus_z1 / r.one_minus_z1;
-  // n1 - m = (z2 - z1)(z3 - 1) / ((1 - z1)(z3 - z1)) >= 0, from root differences.
-  const T n1_minus_m = n1 * r.F_z3_minus_one / r.F_z3_minus_z1;
-  const T nu = r.z2_minus_z1 / r.one_plus_z1;
-  if (need1 && !(one_minus_n1_ >= T(1) / 1024 && n1_minus_m > 0)) return;
-  if (need2 && !(nu <= T(1024))) return;
-  ThetaSeries& th = theta_;
-  th.lin_D = modulus_.D() / K;
-  th.lin_1 = cpl_pix1_ / K;
-  th.lin_2 = cpl_pi2_ / K;
-  // b = agm B with B = F(asin s | m1) = s RF(cn^2, dn^2, 1), the Jacobi functions at B of
-  // parameter m1 written without cancellation: sn^2 = (n1 - m)/(n1 m1), cn^2 = m (1 - n1)/(n1 m1),
-  // dn^2 = m/n1 for n1; sn^2 = nu/(m + nu), cn^2 = m/(m + nu), dn^2 = m (1 + nu)/(m + nu) for n2.
-  const auto shifts = [&](const T& sn2, const T& cn2, const T& dn2) {
-    const T B = sqrt(sn2) * detail::carlson_rf<T>(cn2, dn2, T(1));
-    const T two_b = 2 * agm * B;
-    using std::cosh;
-    using std::sinh;
-    return std::pair<T, T>{cosh(two_b), sinh(two_b)};
-  };
-  T ch1(1), sh1(0), ch2(1), sh2(0);
-  if (need1) {
-    std::tie(ch1, sh1) = shifts(n1_minus_m / (n1 * m1), m * one_minus_n1_ / (n1 * m1), m / n1);
-    th.per_1 = 1 / sqrt(n1 * n1_minus_m * one_minus_n1_);
-  }
-  if (need2) {
-    std::tie(ch2, sh2) = shifts(nu / (m + nu), m / (m + nu), m * (1 + nu) / (m + nu));
-    th.per_2 = pi2_c3_;
-  }
-  // Terms n = 1, 2, ...: q^(n^2), cosh(2 n b), sinh(2 n b) by recurrence (no cancellation).
-  T qn2 = q, q_step = q * q * q, q2 = q * q;  // q^(n^2), q^(2n + 1)
-  T chn1 = ch1, shn1 = sh1, chn2 = ch2, shn2 = sh2;
-  const T stop = eps / 64;
-  bool more1 = need1, more2 = need2;
-  for (int n = 1; n <= 100000; ++n) {
-    const T sign = (n % 2 == 0) ? T(1) : T(-1);
-    th.t4.push_back(2 * sign * qn2);
-    th.z4.push_back(-4 * sign * T(n) * qn2 * agm / m);
-    if (more1) {
-      th.c1.push_back(2 * qn2 * chn1);
-      th.s1.push_back(2 * qn2 * shn1);
-      more1 = th.c1.back() > stop * th.c1.front() || th.s1.back() > stop * th.s1.front();
-    }
-    if (more2) {
-      th.c2.push_back(2 * sign * qn2 * chn2);
-      th.s2.push_back(2 * sign * qn2 * shn2);
-      more2 = abs(th.c2.back()) > stop * abs(th.c2.front()) || abs(th.s2.back()) > stop * abs(th.s2.front());
-    }
-    if (!more1 && !more2 && abs(th.t4.back()) <= stop * abs(th.t4.front()) &&
-        abs(th.z4.back()) <= stop * abs(th.z4.front()))
-      break;
-    qn2 *= q_step;
-    q_step *= q2;
-    const T c1n = chn1 * ch1 + shn1 * sh1, s1n = shn1 * ch1 + chn1 * sh1;
-    chn1 = c1n;
-    shn1 = s1n;
-    const T c2n = chn2 * ch2 + shn2 * sh2, s2n = shn2 * ch2 + chn2 * sh2;
-    chn2 = c2n;
-    shn2 = s2n;
-  }
-  th.active = true;
-  }
 }
 
 template <class T>
@@ -566,37 +470,11 @@ typename ClosedFormRod<T>::Phase ClosedFormRod<T>::phase(const T& u) const {
   out.at_u = red.at_u();
   const T &sn = red.at_r.sn, &cn = red.at_r.cn, &dn = red.at_r.dn;
   const T periods = T(static_cast<double>(red.period));
-  if (theta_.active) {
-    const ThetaSeries& th = theta_;
-    // cos 2nv, sin 2nv by rotation (the error grows like n ulps; n <= th.t4.size()).
-    const T cos2 = (red.cos_v - red.sin_v) * (red.cos_v + red.sin_v), sin2 = 2 * red.sin_v * red.cos_v;
-    T cn_k = cos2, sn_k = sin2;
-    T theta4(1), dtheta4(0), re1(1), im1(0), re2(1), im2(0);
-    const std::size_t terms = th.t4.size();
-    const bool need1 = !th.c1.empty(), need2 = !th.c2.empty();
-    for (std::size_t k = 0; k < terms; ++k) {
-      if (k > 0) {
-        const T next = cn_k * cos2 - sn_k * sin2;
-        sn_k = sn_k * cos2 + cn_k * sin2;
-        cn_k = next;
-      }
-      theta4 += th.t4[k] * cn_k;
-      dtheta4 += th.z4[k] * sn_k;
-      if (need1 && k < th.c1.size()) {
-        re1 += th.c1[k] * cn_k;
-        im1 -= th.s1[k] * sn_k;
-      }
-      if (need2 && k < th.c2.size()) {
-        re2 += th.c2[k] * cn_k;
-        im2 -= th.s2[k] * sn_k;
-      }
-    }
-    const T& r0 = red.r;
-    out.D = r0 * th.lin_D - dtheta4 / theta4 + 2 * periods * modulus_.D();
-    out.pix1 = need1 ? T(r0 * th.lin_1 + th.per_1 * detail::fast_atan2(im1, re1) + 2 * periods * cpl_pix1_) : T(0);
-    out.pi2 = !is_zero(B_) ? T(r0 * th.lin_2 + (need2 ? T(th.per_2 * detail::fast_atan2(im2, re2)) : T(0)) +
-                                2 * periods * cpl_pi2_)
-                           : T(0);
+  if (theta_.active()) {
+    const typename ThetaIntegrals<T>::Values th = theta_.at(red);
+    out.D = th.D + 2 * periods * modulus_.D();
+    out.pix1 = !is_zero(A_) ? T(th.pix + 2 * periods * cpl_pix1_) : T(0);
+    out.pi2 = !is_zero(B_) ? T(th.pi + 2 * periods * cpl_pi2_) : T(0);
     return out;
   }
   const T sn3 = sn * sn * sn;

@@ -18,6 +18,7 @@
 #include <array>
 #include <cmath>
 #include <stdexcept>
+#include <type_traits>
 #include <vector>
 
 #include "kirchhoff/detail/carlson.hpp"
@@ -167,6 +168,156 @@ class EllipticModulus {
   T m_, m1_;
   T kprime_{0}, K_{0}, D_{0}, agm_{1};
   std::vector<T> agm_a_, agm_b_;
+};
+
+/// D, Pi of a circular characteristic n in (m, 1) and Pi of a negative one n = -nu at reduced
+/// arguments |r| <= K by theta series (the fast MPFR path of the closed form; DLMF 22.16, 19.7,
+/// Byrd & Friedman 410-414). Each is a multiple of r, from the complete integral, plus a periodic
+/// part in v = pi r / (2K):
+///   D(am r) = r D/K - Z(r)/m,          Z(r) = (pi/2K) theta4'(v) / theta4(v),
+///   Pi(n; am r) = r Pi(n)/K + sqrt(n / ((n - m)(1 - n))) arg theta3(v + i b1),   m < n < 1,
+///   Pi(-nu; am r) = r Pi(-nu)/K + sqrt(nu / ((m + nu)(1 + nu))) arg theta4(v + i b2),
+/// from Jacobi's Pi(u, a) = u Z(a) + ln(Theta(u - a)/Theta(u + a))/2 with n = m sn^2(K + i B1),
+/// -nu = m sn^2(i B2), b = pi B/(2K); both arguments are continuous and 0 at v = 0 and +-pi/2.
+/// The series converge like q^(n^2 - n), q the nome. Used only where no sum cancels by more than
+/// ~10 bits: q <= 1/2 (m1 >~ 1e-5), m > 0, 1 - n >= 2^-10, n - m > 0, nu <= 2^10; active() is
+/// false otherwise (and for every scalar but Mpfr), and the caller takes the Carlson loop.
+/// Error: a few eps of max(|r| |complete / K|, |periodic part|) (the two parts cancel where the
+/// integral is much smaller than r times its mean rate: near r = 0 for D, n -> 1 for Pi).
+template <class T>
+class ThetaIntegrals {
+ public:
+  /// n, 1 - n, n - m > 0 (each without cancellation) and the complete (Pi(n) - K)/n.
+  struct Circular {
+    T n, one_minus_n, n_minus_m, complete_pix;
+  };
+  /// nu > 0 and the complete Pi(-nu).
+  struct Negative {
+    T nu, complete_pi;
+  };
+  /// D(am r), (Pi(n; am r) - r)/n and Pi(-nu; am r) (0 for a characteristic not given).
+  struct Values {
+    T D, pix, pi;
+  };
+
+  ThetaIntegrals() = default;
+  /// Inactive unless T is Mpfr, the modulus periodic and every condition above holds.
+  ThetaIntegrals(const EllipticModulus<T>& mod, const Circular* circular, const Negative* negative) {
+    if constexpr (std::is_same_v<T, Mpfr>) build(mod, circular, negative);
+  }
+  bool active() const { return active_; }
+
+  /// At j.r (|r| <= K), with j.sin_v, j.cos_v.
+  Values at(const ReducedJacobi<T>& j) const {
+    // cos 2kv, sin 2kv by rotation (the error grows like k ulps; k <= t4_.size()).
+    const T cos2 = (j.cos_v - j.sin_v) * (j.cos_v + j.sin_v), sin2 = 2 * j.sin_v * j.cos_v;
+    T ck = cos2, sk = sin2;
+    T theta4(1), dtheta4(0), re1(1), im1(0), re2(1), im2(0);
+    for (std::size_t k = 0; k < t4_.size(); ++k) {
+      if (k > 0) {
+        const T next = ck * cos2 - sk * sin2;
+        sk = sk * cos2 + ck * sin2;
+        ck = next;
+      }
+      theta4 += t4_[k] * ck;
+      dtheta4 += z4_[k] * sk;
+      if (k < c1_.size()) {
+        re1 += c1_[k] * ck;
+        im1 -= s1_[k] * sk;
+      }
+      if (k < c2_.size()) {
+        re2 += c2_[k] * ck;
+        im2 -= s2_[k] * sk;
+      }
+    }
+    Values out{T(j.r * lin_D_ - dtheta4 / theta4), T(0), T(0)};
+    if (has1_) out.pix = j.r * lin1_ + per1_ * detail::fast_atan2(im1, re1);
+    if (has2_) out.pi = j.r * lin2_ + (c2_.empty() ? T(0) : T(per2_ * detail::fast_atan2(im2, re2)));
+    return out;
+  }
+
+ private:
+  void build(const EllipticModulus<T>& mod, const Circular* circular, const Negative* negative) {
+    using std::abs;
+    using std::cosh;
+    using std::exp;
+    using std::sinh;
+    using std::sqrt;
+    const T eps = ScalarTraits<T>::epsilon();
+    if (!mod.periodic() || !(mod.m() > 0)) return;
+    const T &m = mod.m(), &m1 = mod.m1(), &agm = mod.agm(), &K = mod.K();
+    // The nome q = exp(-pi K'/K), K'/K = AGM(1, k') / AGM(1, k).
+    T a(1), b = sqrt(m);
+    const T tol = sqrt(eps);
+    for (int i = 0; i < 64 && abs(a - b) > tol * a; ++i) {
+      const T next = (a + b) / 2;
+      b = sqrt(a * b);
+      a = next;
+    }
+    const T q = exp(-ScalarTraits<T>::pi() * agm / ((a + b) / 2));
+    if (!(q <= T(0.5))) return;
+    if (circular && !(circular->one_minus_n >= T(1) / 1024 && circular->n_minus_m > 0)) return;
+    if (negative && !(negative->nu > 0 && negative->nu <= T(1024))) return;
+    lin_D_ = mod.D() / K;
+    // b = agm B with B = F(asin s | m1) = s RF(cn^2, dn^2, 1), sn, cn, dn of parameter m1 at B
+    // written without cancellation.
+    const auto shifts = [&](const T& sn2, const T& cn2, const T& dn2) {
+      const T two_b = 2 * agm * sqrt(sn2) * detail::carlson_rf<T>(cn2, dn2, T(1));
+      return std::array<T, 2>{cosh(two_b), sinh(two_b)};
+    };
+    std::array<T, 2> h1{T(1), T(0)}, h2{T(1), T(0)};
+    if (circular) {
+      const T &n = circular->n, &n1 = circular->one_minus_n, &nm = circular->n_minus_m;
+      // sn^2 = (n - m)/(n m1), cn^2 = m (1 - n)/(n m1), dn^2 = m/n.
+      h1 = shifts(nm / (n * m1), m * n1 / (n * m1), m / n);
+      per1_ = 1 / sqrt(n * nm * n1);
+      lin1_ = circular->complete_pix / K;
+      has1_ = true;
+    }
+    if (negative) {
+      const T& nu = negative->nu;
+      // sn^2 = nu/(m + nu), cn^2 = m/(m + nu), dn^2 = m (1 + nu)/(m + nu).
+      h2 = shifts(nu / (m + nu), m / (m + nu), m * (1 + nu) / (m + nu));
+      per2_ = sqrt(nu / ((m + nu) * (1 + nu)));
+      lin2_ = negative->complete_pi / K;
+      has2_ = true;
+    }
+    // Terms k = 1, 2, ...: q^(k^2), cosh(2kb), sinh(2kb) by recurrence (sums of positive terms).
+    T qk2 = q, q_step = q * q * q;  // q^(k^2), q^(2k + 1)
+    const T q2 = q * q;
+    std::array<T, 2> hk1 = h1, hk2 = h2;
+    const T stop = eps / 64;
+    bool more1 = has1_, more2 = has2_;
+    for (int k = 1; k <= 100000; ++k) {
+      const T sign = (k % 2 == 0) ? T(1) : T(-1);
+      t4_.push_back(2 * sign * qk2);
+      z4_.push_back(-4 * sign * T(k) * qk2 * agm / m);
+      if (more1) {
+        c1_.push_back(2 * qk2 * hk1[0]);
+        s1_.push_back(2 * qk2 * hk1[1]);
+        more1 = c1_.back() > stop * c1_.front() || s1_.back() > stop * s1_.front();
+      }
+      if (more2) {
+        c2_.push_back(2 * sign * qk2 * hk2[0]);
+        s2_.push_back(2 * sign * qk2 * hk2[1]);
+        more2 = abs(c2_.back()) > stop * abs(c2_.front()) || abs(s2_.back()) > stop * abs(s2_.front());
+      }
+      if (!more1 && !more2 && abs(t4_.back()) <= stop * abs(t4_.front()) &&
+          abs(z4_.back()) <= stop * abs(z4_.front()))
+        break;
+      qk2 *= q_step;
+      q_step *= q2;
+      hk1 = {T(hk1[0] * h1[0] + hk1[1] * h1[1]), T(hk1[1] * h1[0] + hk1[0] * h1[1])};
+      hk2 = {T(hk2[0] * h2[0] + hk2[1] * h2[1]), T(hk2[1] * h2[0] + hk2[0] * h2[1])};
+    }
+    active_ = true;
+  }
+
+  bool active_ = false, has1_ = false, has2_ = false;
+  T lin_D_{0}, lin1_{0}, lin2_{0};  ///< D/K, (Pi(n) - K)/(n K), Pi(-nu)/K
+  T per1_{0}, per2_{0};             ///< coefficients of the arguments
+  std::vector<T> t4_, z4_;          ///< theta4(v) = 1 + sum t4_k cos 2kv; Z/m = sum z4_k sin 2kv / theta4
+  std::vector<T> c1_, s1_, c2_, s2_;  ///< theta3(v + i b1) = 1 + sum c1_k cos 2kv - i s1_k sin 2kv; theta4(v + i b2) alike
 };
 
 /// Amplitude reduction phi = j pi + phi_r with |phi_r| <= pi/2, and the Carlson arguments there.
