@@ -20,6 +20,8 @@ class EllipticMpfr : public ::testing::TestWithParam<int> {
 TEST_P(EllipticMpfr, Carlson) { test::check_carlson<Mpfr>(kUlps, 30, 51); }
 TEST_P(EllipticMpfr, Integrals) { test::check_integrals<Mpfr>(kUlps, 52); }
 TEST_P(EllipticMpfr, Jacobi) { test::check_jacobi<Mpfr>(kUlps, 53); }
+/// The fast engine's theta series (ThetaIntegrals) against Arb, m near 0 and 1, n near m and 1.
+TEST_P(EllipticMpfr, ThetaIntegrals) { EXPECT_GE(test::check_theta(kUlps, 54), 6); }
 
 /// p - 10 bits at conditioning 1: F and sn at m1 = 2^-60, near the quarter period.
 TEST_P(EllipticMpfr, AgreesToPMinus10Bits) {
@@ -37,6 +39,12 @@ TEST_P(EllipticMpfr, AgreesToPMinus10Bits) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Bits, EllipticMpfr, ::testing::Values(128, 256, 1024));
+
+/// The theta engine at 3000 bits (series of ~40 terms), on the first moduli of the generator.
+TEST(EllipticMpfr3000, ThetaIntegrals) {
+  const MpfrPrecisionGuard guard(3000);
+  EXPECT_GE(test::check_theta(kUlps, 55, 8), 4);
+}
 
 }  // namespace
 }  // namespace kirchhoff

@@ -182,8 +182,12 @@ class EllipticModulus {
 /// The series converge like q^(n^2 - n), q the nome. Used only where no sum cancels by more than
 /// ~10 bits: q <= 1/2 (m1 >~ 1e-5), m > 0, 1 - n >= 2^-10, n - m > 0, nu <= 2^10; active() is
 /// false otherwise (and for every scalar but Mpfr), and the caller takes the Carlson loop.
-/// Error: a few eps of max(|r| |complete / K|, |periodic part|) (the two parts cancel where the
-/// integral is much smaller than r times its mean rate: near r = 0 for D, n -> 1 for Pi).
+/// Everything runs at the working precision + guard_bits() (24 + 2 log2(bits): the rotations and
+/// the hyperbolic recurrences lose ~log2(terms) bits, the sums at most the ~10 bits that the
+/// thresholds allow) and is rounded once to the working precision; with the complete integrals
+/// given to 1/2 ulp the error is about 1 ulp of max(|value|, |r complete / K|) (the linear and
+/// periodic parts cancel where the integral is much smaller than r times its mean rate: near
+/// r = 0 for D, n -> 1 for Pi).
 template <class T>
 class ThetaIntegrals {
  public:
@@ -207,10 +211,27 @@ class ThetaIntegrals {
   }
   bool active() const { return active_; }
 
+  /// Guard bits of the series at the current precision.
+  static int guard_bits() { return 24 + 2 * static_cast<int>(std::ceil(std::log2(ScalarTraits<T>::bits()))); }
+
   /// At j.r (|r| <= K), with j.sin_v, j.cos_v.
   Values at(const ReducedJacobi<T>& j) const {
+    if constexpr (std::is_same_v<T, Mpfr>) {
+      Values wide;
+      {
+        const MpfrPrecisionGuard guard(work_bits_);
+        wide = sums(at_working_precision(j.r), at_working_precision(j.sin_v), at_working_precision(j.cos_v));
+      }
+      return {at_working_precision(wide.D), at_working_precision(wide.pix), at_working_precision(wide.pi)};
+    } else {
+      return sums(j.r, j.sin_v, j.cos_v);
+    }
+  }
+
+ private:
+  Values sums(const T& r, const T& sin_v, const T& cos_v) const {
     // cos 2kv, sin 2kv by rotation (the error grows like k ulps; k <= t4_.size()).
-    const T cos2 = (j.cos_v - j.sin_v) * (j.cos_v + j.sin_v), sin2 = 2 * j.sin_v * j.cos_v;
+    const T cos2 = (cos_v - sin_v) * (cos_v + sin_v), sin2 = 2 * sin_v * cos_v;
     T ck = cos2, sk = sin2;
     T theta4(1), dtheta4(0), re1(1), im1(0), re2(1), im2(0);
     for (std::size_t k = 0; k < t4_.size(); ++k) {
@@ -230,35 +251,57 @@ class ThetaIntegrals {
         im2 -= s2_[k] * sk;
       }
     }
-    Values out{T(j.r * lin_D_ - dtheta4 / theta4), T(0), T(0)};
-    if (has1_) out.pix = j.r * lin1_ + per1_ * detail::fast_atan2(im1, re1);
-    if (has2_) out.pi = j.r * lin2_ + (c2_.empty() ? T(0) : T(per2_ * detail::fast_atan2(im2, re2)));
+    Values out{T(r * lin_D_ - dtheta4 / theta4), T(0), T(0)};
+    if (has1_) out.pix = r * lin1_ + per1_ * detail::fast_atan2(im1, re1);
+    if (has2_) out.pi = r * lin2_ + (c2_.empty() ? T(0) : T(per2_ * detail::fast_atan2(im2, re2)));
     return out;
   }
 
- private:
-  void build(const EllipticModulus<T>& mod, const Circular* circular, const Negative* negative) {
+  void build(const EllipticModulus<T>& mod, const Circular* circular_in, const Negative* negative_in) {
     using std::abs;
     using std::cosh;
     using std::exp;
     using std::sinh;
     using std::sqrt;
-    const T eps = ScalarTraits<T>::epsilon();
     if (!mod.periodic() || !(mod.m() > 0)) return;
-    const T &m = mod.m(), &m1 = mod.m1(), &agm = mod.agm(), &K = mod.K();
-    // The nome q = exp(-pi K'/K), K'/K = AGM(1, k') / AGM(1, k).
-    T a(1), b = sqrt(m);
-    const T tol = sqrt(eps);
-    for (int i = 0; i < 64 && abs(a - b) > tol * a; ++i) {
-      const T next = (a + b) / 2;
-      b = sqrt(a * b);
-      a = next;
+    // Everything below at the working precision + guard bits (inputs raised exactly).
+    work_bits_ = ScalarTraits<T>::bits() + guard_bits();
+    const MpfrPrecisionGuard guard(work_bits_);
+    const auto wide = [](const T& x) { return at_working_precision(x); };
+    const T eps = ScalarTraits<T>::epsilon();
+    const T m = wide(mod.m()), m1 = wide(mod.m1());
+    // AGM(1, k') and AGM(1, k) anew at this precision: q = exp(-pi AGM(1, k')/AGM(1, k)) has the
+    // relative error of the exponent times ln(1/q), ~40 ulps of the working precision at m ~ 1e-12.
+    const auto agm_of = [&](const T& b0) {
+      T a(1), b = b0;
+      const T tol = sqrt(eps);
+      for (int i = 0; i < 64 && abs(a - b) > tol * a; ++i) {
+        const T next = (a + b) / 2;
+        b = sqrt(a * b);
+        a = next;
+      }
+      return T((a + b) / 2);
+    };
+    const T agm = agm_of(sqrt(m1)), K = ScalarTraits<T>::pi() / (2 * agm);
+    Circular circular_wide;
+    Negative negative_wide;
+    const Circular* circular = nullptr;
+    const Negative* negative = nullptr;
+    if (circular_in) {
+      circular_wide = {wide(circular_in->n), wide(circular_in->one_minus_n), wide(circular_in->n_minus_m),
+                       wide(circular_in->complete_pix)};
+      circular = &circular_wide;
     }
-    const T q = exp(-ScalarTraits<T>::pi() * agm / ((a + b) / 2));
+    if (negative_in) {
+      negative_wide = {wide(negative_in->nu), wide(negative_in->complete_pi)};
+      negative = &negative_wide;
+    }
+    // The nome q = exp(-pi K'/K), K'/K = AGM(1, k') / AGM(1, k).
+    const T q = exp(-ScalarTraits<T>::pi() * agm / agm_of(sqrt(m)));
     if (!(q <= T(0.5))) return;
     if (circular && !(circular->one_minus_n >= T(1) / 1024 && circular->n_minus_m > 0)) return;
     if (negative && !(negative->nu > 0 && negative->nu <= T(1024))) return;
-    lin_D_ = mod.D() / K;
+    lin_D_ = wide(mod.D()) / K;
     // b = agm B with B = F(asin s | m1) = s RF(cn^2, dn^2, 1), sn, cn, dn of parameter m1 at B
     // written without cancellation.
     const auto shifts = [&](const T& sn2, const T& cn2, const T& dn2) {
@@ -314,6 +357,7 @@ class ThetaIntegrals {
   }
 
   bool active_ = false, has1_ = false, has2_ = false;
+  int work_bits_ = 0;               ///< precision of everything below
   T lin_D_{0}, lin1_{0}, lin2_{0};  ///< D/K, (Pi(n) - K)/(n K), Pi(-nu)/K
   T per1_{0}, per2_{0};             ///< coefficients of the arguments
   std::vector<T> t4_, z4_;          ///< theta4(v) = 1 + sum t4_k cos 2kv; Z/m = sum z4_k sin 2kv / theta4

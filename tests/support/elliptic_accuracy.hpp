@@ -53,13 +53,13 @@ int oracle_bits() {
 /// |x - ref| / |ref| / eps(T); |x - ref| / eps(T) when ref = 0.
 template <class T>
 double ulps(const T& x, const Mpfr& ref) {
-  const double eps = to_double(ScalarTraits<T>::epsilon());
+  const Mpfr eps = exact_mpfr(ScalarTraits<T>::epsilon());  // below double's range past 1074 bits
   const Mpfr xe = exact_mpfr(x);
   MpfrPrecisionGuard guard(static_cast<int>(std::max(mpfr_get_prec(ref.backend().data()),
                                                      mpfr_get_prec(xe.backend().data()))));
   Mpfr d = abs(Mpfr(xe - ref));
   if (ref != 0) d /= abs(ref);
-  return d.template convert_to<double>() / eps;
+  return Mpfr(d / eps).template convert_to<double>();
 }
 
 /// Maximum error and maximum error/bound of one function over a set of cases.
@@ -268,6 +268,99 @@ void check_jacobi(double a, unsigned seed) {
       sam.add(ulps(mod.am(u), ref.am), std::abs(ud * dn / am), what);
     }
   }
+}
+
+}  // namespace kirchhoff::test
+
+namespace kirchhoff::test {
+
+/// ThetaIntegrals (the fast MPFR engine) against Arb: D(am r), (Pi(n; am r) - r)/n for circular
+/// n in (m, 1) (1 - n down to 1.5 2^-10, n - m down to 1e-6 m1) and Pi(-nu; am r) for nu in
+/// [1e-6, 1e3], at r in [-K, K] (near 0 and +-K too). Inputs exact for the oracle: n = m + (n - m)
+/// at the oracle's precision, 1 - n and n the roundings of that. The bound is A (1 + kappa) ulps
+/// with kappa = |r f'(r)/f| (r enters through v = r agm) + |r complete/K| / |f| (the engine's
+/// linear and periodic parts cancel by that factor, ThetaIntegrals' error statement); the
+/// complete integrals are the oracle's. Where the engine is not used (q > 1/2: m1 <~ 1e-5) it
+/// must say so (active() false). Returns the number of active moduli.
+inline int check_theta(double a, unsigned seed, int parameter_limit = 1000) {
+  using T = Mpfr;
+  CaseGen<T> gen(seed);
+  const int bits = oracle_bits<T>();
+  ErrorStats sd("theta D", a), sp("theta (Pi(n) - r)/n", a), sn("theta Pi(-nu)", a);
+  int active = 0, count = 0;
+  for (const ParamPair<T>& p : gen.parameters()) {
+    if (count++ >= parameter_limit) break;
+    if (p.m1 == 0 || p.m == 0) continue;
+    const EllipticModulus<T> mod(p.m, p.m1);
+    const Mpfr M = exact_mpfr(p.m), M1 = exact_mpfr(p.m1);
+    const double K = to_double(mod.K());
+    for (int c = 0; c < 4; ++c) {
+      // n - m = m1 t; nu log-uniform in [1e-6, 1e3].
+      // c = 1: 1 - n = 1.5 2^-10, next to the engine's limit 2^-10.
+      const double m1d = to_double(p.m1);
+      const double t = (c == 0) ? 1e-6 : (c == 1 && m1d > 0x1p-8) ? 1 - 0x1.8p-10 / m1d : gen.uniform(0.01, 0.99);
+      const T n_minus_m = p.m1 * T(t);
+      // The oracle's m is m when m <= 1/2 and 1 - m1 otherwise; n and 1 - n from that, exactly.
+      Mpfr n_exact, one_minus_n_exact;
+      {
+        MpfrPrecisionGuard g(bits + 64);
+        const Mpfr m_oracle = (M <= Mpfr(0.5)) ? M : Mpfr(1 - M1);
+        n_exact = m_oracle + exact_mpfr(n_minus_m);
+        one_minus_n_exact = 1 - n_exact;
+      }
+      const T n = at_working_precision(n_exact), one_minus_n = at_working_precision(one_minus_n_exact);
+      const T nu = T(gen.log_uniform(1e-6, 1e3));
+      const Mpfr half_pi = [&] {
+        MpfrPrecisionGuard g(bits + 64);
+        return Mpfr(ScalarTraits<Mpfr>::pi() / 2);
+      }();
+      const Mpfr pi_n = arb_ellint_Pi(n_exact, half_pi, M, M1, bits), pi_nu = arb_ellint_Pi(-nu, half_pi, M, M1, bits);
+      Mpfr complete_pix_exact;
+      {
+        MpfrPrecisionGuard g(bits);
+        complete_pix_exact = (pi_n - arb_K(M, M1, bits)) / n_exact;
+      }
+      const typename ThetaIntegrals<T>::Circular circular{n, one_minus_n, n_minus_m, T(complete_pix_exact)};
+      const typename ThetaIntegrals<T>::Negative negative{nu, T(pi_nu)};
+      const ThetaIntegrals<T> theta(mod, &circular, &negative);
+      // q <= 1/2 exactly where K'/K >= ln 2 / pi; m1 >= 1e-4 is well inside, 1e-6 well outside.
+      if (to_double(p.m1) >= 1e-4) {
+        EXPECT_TRUE(theta.active()) << describe(p, n);
+      }
+      if (to_double(p.m1) <= 1e-6) {
+        EXPECT_FALSE(theta.active()) << describe(p, n);
+      }
+      if (!theta.active()) continue;
+      if (c == 0) ++active;
+      const double lin_d = to_double(mod.D()) / K, lin_1 = to_double(complete_pix_exact) / K,
+                   lin_2 = pi_nu.convert_to<double>() / K;
+      std::vector<T> rs{gen.widen(gen.uniform(-1, 1) * K), gen.widen(gen.uniform(0.999, 1) * K),
+                        -gen.widen(gen.uniform(0.999, 1) * K), gen.widen(gen.log_uniform(1e-12, 1e-3)),
+                        mod.K(), T(-mod.K())};
+      for (const T& r : rs) {
+        const ReducedJacobi<T> j = mod.reduce(r);
+        if (j.period != 0) continue;  // r = +-K may round to the next period
+        const typename ThetaIntegrals<T>::Values v = theta.at(j);
+        const ArbJacobi ref = arb_jacobi(exact_mpfr(r), M, M1, bits);
+        const double rd = to_double(r), sn2 = std::pow(ref.sn.convert_to<double>(), 2);
+        const std::string what = describe(p, r) + ", n = " + to_decimal(n_exact, 20) + ", nu = " + to_decimal(nu, 20);
+        const auto check = [&](ErrorStats& stats, const T& x, const Mpfr& f, double rate, double lin) {
+          const double fd = std::abs(f.convert_to<double>());
+          stats.add(ulps(x, f), (std::abs(rd * rate) + std::abs(rd * lin)) / fd, what);
+        };
+        const Mpfr D = arb_ellint_D(ref.am, M, M1, bits);
+        check(sd, v.D, D, sn2, lin_d);
+        Mpfr pix;
+        {
+          MpfrPrecisionGuard g(bits);
+          pix = (arb_ellint_Pi(n_exact, ref.am, M, M1, bits) - exact_mpfr(r)) / n_exact;
+        }
+        check(sp, v.pix, pix, sn2 / (1 - n_exact.convert_to<double>() * sn2), lin_1);
+        check(sn, v.pi, arb_ellint_Pi(-nu, ref.am, M, M1, bits), 1 / (1 + to_double(nu) * sn2), lin_2);
+      }
+    }
+  }
+  return active;
 }
 
 }  // namespace kirchhoff::test
