@@ -70,4 +70,116 @@ void mpfr_fast_sin_cos(mpfr_ptr s, mpfr_ptr c, mpfr_srcptr x) {
   arf_get_mpfr(c, arb_midref(w.s), MPFR_RNDN);
 }
 
+void mpfr_nome(mpfr_ptr q, mpfr_srcptr m, mpfr_srcptr m1, long prec) {
+  mpfr_t a, b, one;
+  mpfr_inits2(prec, a, b, one, static_cast<mpfr_ptr>(nullptr));
+  mpfr_set_ui(one, 1, MPFR_RNDN);
+  mpfr_sqrt(a, m1, MPFR_RNDN);
+  mpfr_agm(a, one, a, MPFR_RNDN);  // AGM(1, k') = pi / (2 K(m))
+  mpfr_sqrt(b, m, MPFR_RNDN);
+  mpfr_agm(b, one, b, MPFR_RNDN);  // AGM(1, k) = pi / (2 K(m1))
+  mpfr_div(a, a, b, MPFR_RNDN);
+  mpfr_const_pi(b, MPFR_RNDN);
+  mpfr_mul(a, a, b, MPFR_RNDN);
+  mpfr_neg(a, a, MPFR_RNDN);
+  mpfr_exp(q, a, MPFR_RNDN);
+  mpfr_clears(a, b, one, static_cast<mpfr_ptr>(nullptr));
+}
+
+namespace {
+
+/// MPFR numbers of mpfr_theta_sums, reused by a thread at the precision last asked for.
+struct ThetaScratch {
+  enum { cos2, sin2, ck, sk, t1, t2, t3, theta4, dtheta4, re1, im1, re2, im2, arg, count };
+  mpfr_t v[count];
+  long prec = 0;
+  ThetaScratch() {
+    for (auto& x : v) mpfr_init2(x, MPFR_PREC_MIN);
+  }
+  ~ThetaScratch() {
+    for (auto& x : v) mpfr_clear(x);
+  }
+  ThetaScratch(const ThetaScratch&) = delete;
+  ThetaScratch& operator=(const ThetaScratch&) = delete;
+  void precision(long p) {
+    if (p == prec) return;
+    for (auto& x : v) mpfr_set_prec(x, p);
+    prec = p;
+  }
+};
+
+mpfr_srcptr raw(const Mpfr& x) { return x.backend().data(); }
+
+}  // namespace
+
+void mpfr_theta_sums(long prec, const ThetaCoefficients& c, mpfr_srcptr r, mpfr_srcptr sin_v, mpfr_srcptr cos_v,
+                     mpfr_ptr D, mpfr_ptr pix, mpfr_ptr pi) {
+  thread_local ThetaScratch scratch;
+  ThetaScratch& w = scratch;
+  w.precision(prec);
+  mpfr_t* v = w.v;
+  using S = ThetaScratch;
+  constexpr mpfr_rnd_t rn = MPFR_RNDN;
+  // cos 2v = (cos v - sin v)(cos v + sin v), sin 2v = 2 sin v cos v; then cos 2kv, sin 2kv by rotation.
+  mpfr_sub(v[S::t1], cos_v, sin_v, rn);
+  mpfr_add(v[S::t2], cos_v, sin_v, rn);
+  mpfr_mul(v[S::cos2], v[S::t1], v[S::t2], rn);
+  mpfr_mul(v[S::sin2], sin_v, cos_v, rn);
+  mpfr_mul_2ui(v[S::sin2], v[S::sin2], 1, rn);
+  mpfr_set(v[S::ck], v[S::cos2], rn);
+  mpfr_set(v[S::sk], v[S::sin2], rn);
+  mpfr_set_ui(v[S::theta4], 1, rn);
+  mpfr_set_ui(v[S::dtheta4], 0, rn);
+  mpfr_set_ui(v[S::re1], 1, rn);
+  mpfr_set_ui(v[S::im1], 0, rn);
+  mpfr_set_ui(v[S::re2], 1, rn);
+  mpfr_set_ui(v[S::im2], 0, rn);
+  const auto add_product = [&](mpfr_ptr acc, const Mpfr& coefficient, mpfr_srcptr x, bool subtract) {
+    mpfr_mul(v[S::t1], raw(coefficient), x, rn);
+    if (subtract) {
+      mpfr_sub(acc, acc, v[S::t1], rn);
+    } else {
+      mpfr_add(acc, acc, v[S::t1], rn);
+    }
+  };
+  for (std::size_t k = 0; k < c.terms; ++k) {
+    if (k > 0) {
+      mpfr_mul(v[S::t1], v[S::ck], v[S::cos2], rn);
+      mpfr_mul(v[S::t2], v[S::sk], v[S::sin2], rn);
+      mpfr_sub(v[S::t3], v[S::t1], v[S::t2], rn);  // cos 2kv
+      mpfr_mul(v[S::t1], v[S::sk], v[S::cos2], rn);
+      mpfr_mul(v[S::t2], v[S::ck], v[S::sin2], rn);
+      mpfr_add(v[S::sk], v[S::t1], v[S::t2], rn);  // sin 2kv
+      mpfr_swap(v[S::ck], v[S::t3]);
+    }
+    add_product(v[S::theta4], c.t4[k], v[S::ck], false);
+    add_product(v[S::dtheta4], c.z4[k], v[S::sk], false);
+    if (k < c.terms1) {
+      add_product(v[S::re1], c.c1[k], v[S::ck], false);
+      add_product(v[S::im1], c.s1[k], v[S::sk], true);
+    }
+    if (k < c.terms2) {
+      add_product(v[S::re2], c.c2[k], v[S::ck], false);
+      add_product(v[S::im2], c.s2[k], v[S::sk], true);
+    }
+  }
+  // D = r D/K - Z/m, Z/m = dtheta4 / theta4.
+  mpfr_div(v[S::t1], v[S::dtheta4], v[S::theta4], rn);
+  mpfr_mul(v[S::t2], r, raw(*c.lin_D), rn);
+  mpfr_sub(D, v[S::t2], v[S::t1], rn);
+  const auto linear_plus_argument = [&](mpfr_ptr out, const Mpfr& lin, const Mpfr* per, bool with_argument,
+                                        mpfr_srcptr im, mpfr_srcptr re) {
+    mpfr_mul(v[S::t2], r, raw(lin), rn);
+    if (!with_argument) {
+      mpfr_set(out, v[S::t2], rn);
+      return;
+    }
+    mpfr_fast_atan2(v[S::arg], im, re);
+    mpfr_mul(v[S::t1], raw(*per), v[S::arg], rn);
+    mpfr_add(out, v[S::t2], v[S::t1], rn);
+  };
+  if (c.has1) linear_plus_argument(pix, *c.lin1, c.per1, true, v[S::im1], v[S::re1]);
+  if (c.has2) linear_plus_argument(pi, *c.lin2, c.per2, c.terms2 > 0, v[S::im2], v[S::re2]);
+}
+
 }  // namespace kirchhoff::detail

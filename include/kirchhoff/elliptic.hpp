@@ -184,7 +184,8 @@ class EllipticModulus {
 /// false otherwise (and for every scalar but Mpfr), and the caller takes the Carlson loop.
 /// Everything runs at the working precision + guard_bits() (24 + 2 log2(bits): the rotations and
 /// the hyperbolic recurrences lose ~log2(terms) bits, the sums at most the ~10 bits that the
-/// thresholds allow) and is rounded once to the working precision; with the complete integrals
+/// thresholds allow) and is rounded once to the working precision, the sums of each call in raw
+/// MPFR (mpfr_theta_sums: no allocation, no change of the default precision); with the complete integrals
 /// given to 1/2 ulp the error is about 1 ulp of max(|value|, |r complete / K|) (the linear and
 /// periodic parts cancel where the integral is much smaller than r times its mean rate: near
 /// r = 0 for D, n -> 1 for Pi).
@@ -217,12 +218,27 @@ class ThetaIntegrals {
   /// At j.r (|r| <= K), with j.sin_v, j.cos_v.
   Values at(const ReducedJacobi<T>& j) const {
     if constexpr (std::is_same_v<T, Mpfr>) {
-      Values wide;
-      {
-        const MpfrPrecisionGuard guard(work_bits_);
-        wide = sums(at_working_precision(j.r), at_working_precision(j.sin_v), at_working_precision(j.cos_v));
-      }
-      return {at_working_precision(wide.D), at_working_precision(wide.pix), at_working_precision(wide.pi)};
+      detail::ThetaCoefficients c;
+      c.terms = t4_.size();
+      c.terms1 = c1_.size();
+      c.terms2 = c2_.size();
+      c.t4 = t4_.data();
+      c.z4 = z4_.data();
+      c.c1 = c1_.data();
+      c.s1 = s1_.data();
+      c.c2 = c2_.data();
+      c.s2 = s2_.data();
+      c.lin_D = &lin_D_;
+      c.lin1 = &lin1_;
+      c.per1 = &per1_;
+      c.lin2 = &lin2_;
+      c.per2 = &per2_;
+      c.has1 = has1_;
+      c.has2 = has2_;
+      Values out{T(0), T(0), T(0)};  // at the working precision: the results are rounded to it once
+      detail::mpfr_theta_sums(work_bits_, c, j.r.backend().data(), j.sin_v.backend().data(), j.cos_v.backend().data(),
+                              out.D.backend().data(), out.pix.backend().data(), out.pi.backend().data());
+      return out;
     } else {
       return sums(j.r, j.sin_v, j.cos_v);
     }
@@ -264,25 +280,22 @@ class ThetaIntegrals {
     using std::sinh;
     using std::sqrt;
     if (!mod.periodic() || !(mod.m() > 0)) return;
-    // Everything below at the working precision + guard bits (inputs raised exactly).
+    // Everything below at the working precision + guard bits (inputs raised exactly): the
+    // hyperbolic recurrences lose ~log2(terms) bits. MpfrPrecisionGuard is process-wide in
+    // Boost 1.74 (per thread once #6 section 2 lands): a rod is built on one thread at a time.
     work_bits_ = ScalarTraits<T>::bits() + guard_bits();
     const MpfrPrecisionGuard guard(work_bits_);
     const auto wide = [](const T& x) { return at_working_precision(x); };
     const T eps = ScalarTraits<T>::epsilon();
     const T m = wide(mod.m()), m1 = wide(mod.m1());
-    // AGM(1, k') and AGM(1, k) anew at this precision: q = exp(-pi AGM(1, k')/AGM(1, k)) has the
-    // relative error of the exponent times ln(1/q), ~40 ulps of the working precision at m ~ 1e-12.
-    const auto agm_of = [&](const T& b0) {
-      T a(1), b = b0;
-      const T tol = sqrt(eps);
-      for (int i = 0; i < 64 && abs(a - b) > tol * a; ++i) {
-        const T next = (a + b) / 2;
-        b = sqrt(a * b);
-        a = next;
-      }
-      return T((a + b) / 2);
-    };
-    const T agm = agm_of(sqrt(m1)), K = ScalarTraits<T>::pi() / (2 * agm);
+    // The nome q = exp(-pi K'/K) = exp(-pi AGM(1, k') / AGM(1, k)), both AGMs anew at this
+    // precision: q's relative error is the exponent's times ln(1/q), ~40 ulps at m ~ 1e-12 else.
+    T q;
+    detail::mpfr_nome(q.backend().data(), m.backend().data(), m1.backend().data(), work_bits_);
+    T agm;
+    mpfr_sqrt(agm.backend().data(), m1.backend().data(), MPFR_RNDN);
+    mpfr_agm(agm.backend().data(), T(1).backend().data(), agm.backend().data(), MPFR_RNDN);
+    const T K = ScalarTraits<T>::pi() / (2 * agm);
     Circular circular_wide;
     Negative negative_wide;
     const Circular* circular = nullptr;
@@ -296,8 +309,6 @@ class ThetaIntegrals {
       negative_wide = {wide(negative_in->nu), wide(negative_in->complete_pi)};
       negative = &negative_wide;
     }
-    // The nome q = exp(-pi K'/K), K'/K = AGM(1, k') / AGM(1, k).
-    const T q = exp(-ScalarTraits<T>::pi() * agm / agm_of(sqrt(m)));
     if (!(q <= T(0.5))) return;
     if (circular && !(circular->one_minus_n >= T(1) / 1024 && circular->n_minus_m > 0)) return;
     if (negative && !(negative->nu > 0 && negative->nu <= T(1024))) return;

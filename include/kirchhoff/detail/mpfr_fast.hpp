@@ -13,6 +13,7 @@
 /// the working precision of the result (the precision of the Mpfr it is written to), so the error
 /// is at most 1/2 ulp + 2^-30 ulp.
 
+#include <cstddef>
 #include <type_traits>
 #include <utility>
 
@@ -31,6 +32,22 @@ inline MpfrEngine& mpfr_engine_ref() {
 void mpfr_fast_atan2(mpfr_ptr out, mpfr_srcptr y, mpfr_srcptr x);
 /// sin(x), cos(x) into s, c, at the precision of s and c.
 void mpfr_fast_sin_cos(mpfr_ptr s, mpfr_ptr c, mpfr_srcptr x);
+
+/// The nome exp(-pi AGM(1, sqrt(m1)) / AGM(1, sqrt(m))) = exp(-pi K(m1)/K(m)), computed at
+/// precision `prec` and rounded to the precision of q; m, m1 > 0.
+void mpfr_nome(mpfr_ptr q, mpfr_srcptr m, mpfr_srcptr m1, long prec);
+
+/// The coefficients of ThetaIntegrals<Mpfr> (elliptic.hpp), all at one precision.
+struct ThetaCoefficients {
+  std::size_t terms = 0, terms1 = 0, terms2 = 0;  ///< lengths of t4/z4, c1/s1, c2/s2
+  const Mpfr *t4 = nullptr, *z4 = nullptr, *c1 = nullptr, *s1 = nullptr, *c2 = nullptr, *s2 = nullptr;
+  const Mpfr *lin_D = nullptr, *lin1 = nullptr, *per1 = nullptr, *lin2 = nullptr, *per2 = nullptr;
+  bool has1 = false, has2 = false;
+};
+/// ThetaIntegrals<Mpfr>::at in raw MPFR at precision `prec` (thread-local scratch: no allocation
+/// and no change of the default precision per call): D, pix, pi rounded once to their precision.
+void mpfr_theta_sums(long prec, const ThetaCoefficients& c, mpfr_srcptr r, mpfr_srcptr sin_v, mpfr_srcptr cos_v,
+                     mpfr_ptr D, mpfr_ptr pix, mpfr_ptr pi);
 }  // namespace detail
 
 /// The engine of this thread.
