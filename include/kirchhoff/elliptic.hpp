@@ -82,7 +82,7 @@ class EllipticModulus {
       a = c;
     }
     K_ = ScalarTraits<T>::pi() / (2 * agm_);
-    D_ = detail::carlson_rd<T>(T(0), m1_, T(1)) / 3;
+    D_ = detail::use_fast_mpfr<T>() ? complete_D_by_agm() : T(detail::carlson_rd<T>(T(0), m1_, T(1)) / 3);
   }
 
   const T& m() const { return m_; }
@@ -133,6 +133,26 @@ class EllipticModulus {
   }
 
  private:
+  /// D = (K - E)/m = K sum_n 2^(n-1) c_n^2 / m over the AGM(1, k') (a_n, c_n), c_0^2 = m,
+  /// c_(n+1) = c_n^2 / (4 a_(n+1)): terms of one sign, quadratically convergent (the fast MPFR
+  /// path; the Carlson RD takes ~40 duplication steps at 256 bits).
+  T complete_D_by_agm() const {
+    using std::sqrt;
+    const T eps = ScalarTraits<T>::epsilon();
+    T a(1), b = kprime_, t(1), weight = T(1) / 2, sum = weight;  // t_n = c_n^2 / m
+    for (int i = 0; i < 64 + ScalarTraits<T>::bits(); ++i) {
+      const T next = (a + b) / 2;
+      b = sqrt(a * b);
+      a = next;
+      t = m_ * t * t / (16 * a * a);
+      weight *= 2;
+      const T term = weight * t;
+      sum += term;
+      if (term <= eps * sum) break;
+    }
+    return K_ * sum;
+  }
+
   static JacobiValues<T> separatrix(const T& u) {
     using std::cosh;
     using std::tanh;

@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "kirchhoff/detail/mpfr_fast.hpp"
 #include "kirchhoff/scalar.hpp"
 
 namespace kirchhoff::detail {
@@ -40,7 +41,7 @@ T carlson_rc1p(const T& e, const T& series_limit = T(1) / 64) {
   }
   if (e > 0) {
     const T r = sqrt(e);
-    return atan(r) / r;
+    return fast_atan(r) / r;  // Arb's atan for Mpfr on the fast engine (mpfr_fast.hpp)
   }
   const T r = sqrt(-e);
   return (log1p(r) - log1p(-r)) / (2 * r);
