@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <string>
 #include <vector>
@@ -272,6 +273,64 @@ TEST(ClosedForm, MpfrPrecisionAgreesWithTwicePrecision) {
       const double lost_bits = diff == 0 ? 0.0 : bits + to_double(Mpfr(log2(diff)));
       EXPECT_LE(lost_bits, 20.0) << "p = " << bits << ", output " << k;
     }
+  }
+}
+
+/// The fast MPFR engine (theta series, Arb's elementary functions) against the Carlson path, both
+/// at p bits against the Carlson path at 2p bits, over the random set (s = 10, 0.37, -3, 57): z,
+/// the angles, the frame and M within 128 (1 + lambda |s|) eps, and the worst of the fast engine
+/// within 1.25 times the Carlson path's + 4 (R across Z is left out: (M(0) - M(s))/F amplifies
+/// both alike by |M| / (F s)). These rods take the theta series (checked: 60 of 60).
+TEST(ClosedForm, FastMpfrEngineAgreesWithTheCarlsonPath) {
+  for (const int bits : {128, 256}) {
+    std::mt19937 g(4242);
+    double worst_fast = 0, worst_carlson = 0;
+    int with_theta = 0;
+    for (int i = 0; i < 60; ++i) {
+      const RodParameters<double> pd = random_parameters(g);
+      const auto parameters = [&] {
+        return RodParameters<Mpfr>{Mpfr(pd.twist_ratio), Mpfr(pd.F), Mpfr(pd.Mz), Mpfr(pd.M3), Mpfr(pd.P),
+                                   Mpfr(pd.z0), Mpfr(pd.alpha0), Mpfr(pd.gamma0)};
+      };
+      const auto outputs = [](const RodState<Mpfr>& st) {
+        return std::vector<Mpfr>{st.z,     st.alpha,  st.gamma,  st.beta,   st.d1[0], st.d1[1], st.d1[2],
+                                 st.d2[0], st.d2[1],  st.d2[2],  st.M[0],   st.M[1],  st.M[2]};
+      };
+      for (const double s : {10.0, 0.37, -3.0, 57.0}) {
+        std::vector<Mpfr> reference, fast, carlson;
+        double scale = 1;
+        {
+          MpfrPrecisionGuard guard(2 * bits);
+          MpfrEngineGuard engine(MpfrEngine::carlson);
+          const ClosedFormRod<Mpfr> rod(parameters());
+          reference = outputs(rod.state(Mpfr(s)));
+          scale = 1 + std::abs(to_double(rod.lambda()) * s);
+        }
+        MpfrPrecisionGuard guard(bits);
+        {
+          MpfrEngineGuard engine(MpfrEngine::carlson);
+          carlson = outputs(ClosedFormRod<Mpfr>(parameters()).state(Mpfr(s)));
+        }
+        {
+          const ClosedFormRod<Mpfr> rod(parameters());  // the default engine: fast
+          fast = outputs(rod.state(Mpfr(s)));
+          if (s == 10.0 && rod.theta_series()) ++with_theta;
+        }
+        const double eps = to_double(ScalarTraits<Mpfr>::epsilon());
+        MpfrPrecisionGuard wide(2 * bits);
+        for (std::size_t k = 0; k < reference.size(); ++k) {
+          const double e_fast = to_double(Mpfr(abs(Mpfr(fast[k] - reference[k])))) / eps / scale;
+          const double e_carlson = to_double(Mpfr(abs(Mpfr(carlson[k] - reference[k])))) / eps / scale;
+          worst_fast = std::max(worst_fast, e_fast);
+          worst_carlson = std::max(worst_carlson, e_carlson);
+          EXPECT_LE(e_fast, 128) << "p = " << bits << ", set " << i << ", s = " << s << ", output " << k;
+        }
+      }
+    }
+    std::printf("[ engines  ] %d bits: worst fast %.3g, Carlson %.3g eps (1 + lambda |s|); theta series on %d of 60\n",
+                bits, worst_fast, worst_carlson, with_theta);
+    EXPECT_GE(with_theta, 50);
+    EXPECT_LE(worst_fast, 1.25 * worst_carlson + 4) << "p = " << bits;
   }
 }
 

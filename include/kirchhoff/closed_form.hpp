@@ -91,6 +91,8 @@ class ClosedFormRod {
   const T& lambda() const { return lambda_; }
   const T& u0() const { return u0_; }
   const EllipticModulus<T>& modulus() const { return modulus_; }
+  /// True when states take their integrals from theta series (the fast MPFR engine, ThetaIntegrals).
+  bool theta_series() const { return theta_.active(); }
   /// True when the rod is straight and unstressed (F = 0, M = 0): z, alpha, gamma constant.
   bool straight() const { return lambda_ == 0; }
 
