@@ -12,6 +12,8 @@
 #include <algorithm>
 #include <array>
 #include <memory>
+#include <tuple>
+#include <type_traits>
 #include <vector>
 
 #include "kirchhoff/detail/quadrature.hpp"
@@ -89,6 +91,8 @@ class ClosedFormRod {
   const T& lambda() const { return lambda_; }
   const T& u0() const { return u0_; }
   const EllipticModulus<T>& modulus() const { return modulus_; }
+  /// True when states take their integrals from theta series (the fast MPFR engine, ThetaIntegrals).
+  bool theta_series() const { return theta_.active(); }
   /// True when the rod is straight and unstressed (F = 0, M = 0): z, alpha, gamma constant.
   bool straight() const { return lambda_ == 0; }
 
@@ -131,6 +135,8 @@ class ClosedFormRod {
   T N_{0}, one_minus_N_{0};  ///< A&S 17.7.15's characteristic for I2
   T pi2_c1_{0}, pi2_c2_{1}, pi2_c3_{0}, sqrt_nu_N_{0};  ///< its coefficients
   T cpl_pix1_, cpl_pi2_;     ///< complete RJ(0, m1, 1, 1 - n1)/3 and complete Pi(n2)
+  /// The incomplete integrals by theta series (the fast MPFR path; inactive elsewhere).
+  ThetaIntegrals<T> theta_;
   Phase phase0_;             ///< phase at u0
   Vec3<T> M0_, d10_, d20_, d30_;  ///< M(0) and the frame at s = 0 in XYZ (for the position)
   EllipticModulus<T> modulus_;
@@ -418,6 +424,14 @@ ClosedFormRod<T>::ClosedFormRod(const RodParameters<T>& parameters)
   } else {
     cpl_pix1_ = cpl_pi2_ = T(0);
   }
+  if (detail::use_fast_mpfr<T>() && modulus_.periodic() && !stationary_) {
+    using Theta = ThetaIntegrals<T>;
+    // n1 - m = (z2 - z1)(z3 - 1) / ((1 - z1)(z3 - z1)) >= 0, from root differences.
+    const T n1 = r.z2_minus_z1 / r.one_minus_z1;
+    const typename Theta::Circular circular{n1, one_minus_n1_, T(n1 * r.F_z3_minus_one / r.F_z3_minus_z1), cpl_pix1_};
+    const typename Theta::Negative negative{nu, cpl_pi2_};
+    theta_ = Theta(modulus_, is_zero(A_) ? nullptr : &circular, is_zero(B_) ? nullptr : &negative);
+  }
   phase0_ = phase(u0_);
 
   // M(0) and d3(0) for the position formulas.
@@ -457,8 +471,15 @@ typename ClosedFormRod<T>::Phase ClosedFormRod<T>::phase(const T& u) const {
   const ReducedJacobi<T> red = modulus_.reduce(u);
   out.at_u = red.at_u();
   const T &sn = red.at_r.sn, &cn = red.at_r.cn, &dn = red.at_r.dn;
-  const T sn3 = sn * sn * sn;
   const T periods = T(static_cast<double>(red.period));
+  if (theta_.active()) {
+    const typename ThetaIntegrals<T>::Values th = theta_.at(red);
+    out.D = th.D + 2 * periods * modulus_.D();
+    out.pix1 = !is_zero(A_) ? T(th.pix + 2 * periods * cpl_pix1_) : T(0);
+    out.pi2 = !is_zero(B_) ? T(th.pi + 2 * periods * cpl_pi2_) : T(0);
+    return out;
+  }
+  const T sn3 = sn * sn * sn;
   const T cn2 = cn * cn;
   const T p1 = (r.one_minus_z2 + r.z2_minus_z1 * cn2) / r.one_minus_z1;  // 1 - n1 sn^2
   const T pN = one_minus_N_ + N_ * cn2;  // 1 - N sn^2, a sum of non-negative terms
@@ -472,7 +493,7 @@ typename ClosedFormRod<T>::Phase ClosedFormRod<T>::phase(const T& u) const {
     using std::atan;
     // Pi(n2; am u) = 2 j Pi(n2) + c1 Pi(N; phi_r) + c2 F(phi_r) + c3 atan(sqrt(nu N) sn cn / dn).
     const T pi_N = with_N ? T(red.r + N_ * sn3 * v.rj[2] / 3) : T(0);
-    const T turn = is_zero(pi2_c3_) ? T(0) : T(pi2_c3_ * atan(sqrt_nu_N_ * sn * cn / dn));
+    const T turn = is_zero(pi2_c3_) ? T(0) : T(pi2_c3_ * detail::fast_atan(T(sqrt_nu_N_ * sn * cn / dn)));
     out.pi2 = 2 * periods * cpl_pi2_ + pi2_c1_ * pi_N + pi2_c2_ * red.r + turn;
   } else {
     out.pi2 = T(0);
@@ -512,9 +533,9 @@ RodState<T> ClosedFormRod<T>::frame_state(const T& s, const T& alpha, const Heig
   st.alpha = alpha;
   st.gamma = gamma;
   const T sb = h.sqrt_one_minus_z * h.sqrt_one_plus_z, cb = h.z;
-  st.beta = atan2(sb, cb);
-  const auto [sa, ca] = sincos(alpha);
-  const auto [sg, cg] = sincos(gamma);
+  st.beta = detail::fast_atan2(sb, cb);
+  const auto [sa, ca] = detail::fast_sincos(alpha);
+  const auto [sg, cg] = detail::fast_sincos(gamma);
   st.d1 = Vec3<T>(ca * cb * cg - sa * sg, sa * cb * cg + ca * sg, -sb * cg);
   st.d2 = Vec3<T>(-ca * cb * sg - sa * cg, -sa * cb * sg + ca * cg, sb * sg);
   st.d3 = Vec3<T>(ca * sb, sa * sb, cb);

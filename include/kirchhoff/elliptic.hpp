@@ -18,9 +18,11 @@
 #include <array>
 #include <cmath>
 #include <stdexcept>
+#include <type_traits>
 #include <vector>
 
 #include "kirchhoff/detail/carlson.hpp"
+#include "kirchhoff/detail/mpfr_fast.hpp"
 #include "kirchhoff/scalar.hpp"
 
 namespace kirchhoff {
@@ -39,6 +41,9 @@ struct ReducedJacobi {
   long period = 0;
   T r;
   JacobiValues<T> at_r;
+  /// sin and cos of v = pi r / (2K) (the argument of the theta functions); 0 and 1 when not
+  /// periodic.
+  T sin_v{0}, cos_v{1};
   /// The values at u itself.
   JacobiValues<T> at_u() const {
     const T sign = (period % 2 == 0) ? T(1) : T(-1);
@@ -77,7 +82,7 @@ class EllipticModulus {
       a = c;
     }
     K_ = ScalarTraits<T>::pi() / (2 * agm_);
-    D_ = detail::carlson_rd<T>(T(0), m1_, T(1)) / 3;
+    D_ = detail::use_fast_mpfr<T>() ? complete_D_by_agm() : T(detail::carlson_rd<T>(T(0), m1_, T(1)) / 3);
   }
 
   const T& m() const { return m_; }
@@ -90,6 +95,8 @@ class EllipticModulus {
   const T& kprime() const { return kprime_; }
   /// Complete D(m) = (K - E)/m; only when periodic().
   const T& D() const { return D_; }
+  /// AGM(1, k') = pi / (2K); only when periodic().
+  const T& agm() const { return agm_; }
 
   /// sn, cn, dn at u, reduced to |r| <= K.
   ReducedJacobi<T> reduce(const T& u) const {
@@ -112,7 +119,7 @@ class EllipticModulus {
       --out.period;
       out.r += 2 * K_;
     }
-    out.at_r = sncndn_near(out.r);
+    out.at_r = sncndn_near(out.r, &out.sin_v, &out.cos_v);
     return out;
   }
 
@@ -122,10 +129,30 @@ class EllipticModulus {
   T am(const T& u) const {
     using std::atan2;
     const ReducedJacobi<T> j = reduce(u);
-    return T(static_cast<double>(j.period)) * ScalarTraits<T>::pi() + atan2(j.at_r.sn, j.at_r.cn);
+    return T(static_cast<double>(j.period)) * ScalarTraits<T>::pi() + detail::fast_atan2(j.at_r.sn, j.at_r.cn);
   }
 
  private:
+  /// D = (K - E)/m = K sum_n 2^(n-1) c_n^2 / m over the AGM(1, k') (a_n, c_n), c_0^2 = m,
+  /// c_(n+1) = c_n^2 / (4 a_(n+1)): terms of one sign, quadratically convergent (the fast MPFR
+  /// path; the Carlson RD takes ~40 duplication steps at 256 bits).
+  T complete_D_by_agm() const {
+    using std::sqrt;
+    const T eps = ScalarTraits<T>::epsilon();
+    T a(1), b = kprime_, t(1), weight = T(1) / 2, sum = weight;  // t_n = c_n^2 / m
+    for (int i = 0; i < 64 + ScalarTraits<T>::bits(); ++i) {
+      const T next = (a + b) / 2;
+      b = sqrt(a * b);
+      a = next;
+      t = m_ * t * t / (16 * a * a);
+      weight *= 2;
+      const T term = weight * t;
+      sum += term;
+      if (term <= eps * sum) break;
+    }
+    return K_ * sum;
+  }
+
   static JacobiValues<T> separatrix(const T& u) {
     using std::cosh;
     using std::tanh;
@@ -134,11 +161,13 @@ class EllipticModulus {
   }
 
   /// Bulirsch's sncndn for |u| <= K: descending Landen back-recursion on cot(agm u).
-  JacobiValues<T> sncndn_near(const T& u) const {
+  JacobiValues<T> sncndn_near(const T& u, T* sin_v = nullptr, T* cos_v = nullptr) const {
     using std::cos;
     using std::sin;
     using std::sqrt;
-    auto [sn, cn] = sincos(T(u * agm_));
+    auto [sn, cn] = detail::fast_sincos(T(u * agm_));
+    if (sin_v) *sin_v = sn;
+    if (cos_v) *cos_v = cn;
     T dn(1);
     if (sn == 0) return {sn, cn, dn};
     T a = cn / sn;
@@ -159,6 +188,211 @@ class EllipticModulus {
   T m_, m1_;
   T kprime_{0}, K_{0}, D_{0}, agm_{1};
   std::vector<T> agm_a_, agm_b_;
+};
+
+/// D, Pi of a circular characteristic n in (m, 1) and Pi of a negative one n = -nu at reduced
+/// arguments |r| <= K by theta series (the fast MPFR path of the closed form; DLMF 22.16, 19.7,
+/// Byrd & Friedman 410-414). Each is a multiple of r, from the complete integral, plus a periodic
+/// part in v = pi r / (2K):
+///   D(am r) = r D/K - Z(r)/m,          Z(r) = (pi/2K) theta4'(v) / theta4(v),
+///   Pi(n; am r) = r Pi(n)/K + sqrt(n / ((n - m)(1 - n))) arg theta3(v + i b1),   m < n < 1,
+///   Pi(-nu; am r) = r Pi(-nu)/K + sqrt(nu / ((m + nu)(1 + nu))) arg theta4(v + i b2),
+/// from Jacobi's Pi(u, a) = u Z(a) + ln(Theta(u - a)/Theta(u + a))/2 with n = m sn^2(K + i B1),
+/// -nu = m sn^2(i B2), b = pi B/(2K); both arguments are continuous and 0 at v = 0 and +-pi/2.
+/// The series converge like q^(n^2 - n), q the nome. Used only where no sum cancels by more than
+/// ~10 bits: q <= 1/2 (m1 >~ 1e-5), m > 0, 1 - n >= 2^-10, n - m > 0, nu <= 2^10; active() is
+/// false otherwise (and for every scalar but Mpfr), and the caller takes the Carlson loop.
+/// Everything runs at the working precision + guard_bits() (24 + 2 log2(bits): the rotations and
+/// the hyperbolic recurrences lose ~log2(terms) bits, the sums at most the ~10 bits that the
+/// thresholds allow) and is rounded once to the working precision, the sums of each call in raw
+/// MPFR (mpfr_theta_sums: no allocation, no change of the default precision); with the complete integrals
+/// given to 1/2 ulp the error is about 1 ulp of max(|value|, |r complete / K|) (the linear and
+/// periodic parts cancel where the integral is much smaller than r times its mean rate: near
+/// r = 0 for D, n -> 1 for Pi).
+template <class T>
+class ThetaIntegrals {
+ public:
+  /// n, 1 - n, n - m > 0 (each without cancellation) and the complete (Pi(n) - K)/n.
+  struct Circular {
+    T n, one_minus_n, n_minus_m, complete_pix;
+  };
+  /// nu > 0 and the complete Pi(-nu).
+  struct Negative {
+    T nu, complete_pi;
+  };
+  /// D(am r), (Pi(n; am r) - r)/n and Pi(-nu; am r) (0 for a characteristic not given).
+  struct Values {
+    T D, pix, pi;
+  };
+
+  ThetaIntegrals() = default;
+  /// Inactive unless T is Mpfr, the modulus periodic and every condition above holds.
+  ThetaIntegrals(const EllipticModulus<T>& mod, const Circular* circular, const Negative* negative) {
+    if constexpr (std::is_same_v<T, Mpfr>) build(mod, circular, negative);
+  }
+  bool active() const { return active_; }
+
+  /// Guard bits of the series at the current precision.
+  static int guard_bits() { return 24 + 2 * static_cast<int>(std::ceil(std::log2(ScalarTraits<T>::bits()))); }
+
+  /// At j.r (|r| <= K), with j.sin_v, j.cos_v.
+  Values at(const ReducedJacobi<T>& j) const {
+    if constexpr (std::is_same_v<T, Mpfr>) {
+      detail::ThetaCoefficients c;
+      c.terms = t4_.size();
+      c.terms1 = c1_.size();
+      c.terms2 = c2_.size();
+      c.t4 = t4_.data();
+      c.z4 = z4_.data();
+      c.c1 = c1_.data();
+      c.s1 = s1_.data();
+      c.c2 = c2_.data();
+      c.s2 = s2_.data();
+      c.lin_D = &lin_D_;
+      c.lin1 = &lin1_;
+      c.per1 = &per1_;
+      c.lin2 = &lin2_;
+      c.per2 = &per2_;
+      c.has1 = has1_;
+      c.has2 = has2_;
+      Values out{T(0), T(0), T(0)};  // at the working precision: the results are rounded to it once
+      detail::mpfr_theta_sums(work_bits_, c, j.r.backend().data(), j.sin_v.backend().data(), j.cos_v.backend().data(),
+                              out.D.backend().data(), out.pix.backend().data(), out.pi.backend().data());
+      return out;
+    } else {
+      return sums(j.r, j.sin_v, j.cos_v);
+    }
+  }
+
+ private:
+  Values sums(const T& r, const T& sin_v, const T& cos_v) const {
+    // cos 2kv, sin 2kv by rotation (the error grows like k ulps; k <= t4_.size()).
+    const T cos2 = (cos_v - sin_v) * (cos_v + sin_v), sin2 = 2 * sin_v * cos_v;
+    T ck = cos2, sk = sin2;
+    T theta4(1), dtheta4(0), re1(1), im1(0), re2(1), im2(0);
+    for (std::size_t k = 0; k < t4_.size(); ++k) {
+      if (k > 0) {
+        const T next = ck * cos2 - sk * sin2;
+        sk = sk * cos2 + ck * sin2;
+        ck = next;
+      }
+      theta4 += t4_[k] * ck;
+      dtheta4 += z4_[k] * sk;
+      if (k < c1_.size()) {
+        re1 += c1_[k] * ck;
+        im1 -= s1_[k] * sk;
+      }
+      if (k < c2_.size()) {
+        re2 += c2_[k] * ck;
+        im2 -= s2_[k] * sk;
+      }
+    }
+    Values out{T(r * lin_D_ - dtheta4 / theta4), T(0), T(0)};
+    if (has1_) out.pix = r * lin1_ + per1_ * detail::fast_atan2(im1, re1);
+    if (has2_) out.pi = r * lin2_ + (c2_.empty() ? T(0) : T(per2_ * detail::fast_atan2(im2, re2)));
+    return out;
+  }
+
+  void build(const EllipticModulus<T>& mod, const Circular* circular_in, const Negative* negative_in) {
+    using std::abs;
+    using std::cosh;
+    using std::exp;
+    using std::sinh;
+    using std::sqrt;
+    if (!mod.periodic() || !(mod.m() > 0)) return;
+    // Everything below at the working precision + guard bits (inputs raised exactly): the
+    // hyperbolic recurrences lose ~log2(terms) bits. MpfrPrecisionGuard is process-wide in
+    // Boost 1.74 (per thread once #6 section 2 lands): a rod is built on one thread at a time.
+    work_bits_ = ScalarTraits<T>::bits() + guard_bits();
+    const MpfrPrecisionGuard guard(work_bits_);
+    const auto wide = [](const T& x) { return at_working_precision(x); };
+    const T eps = ScalarTraits<T>::epsilon();
+    const T m = wide(mod.m()), m1 = wide(mod.m1());
+    // The nome q = exp(-pi K'/K) = exp(-pi AGM(1, k') / AGM(1, k)), both AGMs anew at this
+    // precision: q's relative error is the exponent's times ln(1/q), ~40 ulps at m ~ 1e-12 else.
+    T q;
+    detail::mpfr_nome(q.backend().data(), m.backend().data(), m1.backend().data(), work_bits_);
+    T agm;
+    mpfr_sqrt(agm.backend().data(), m1.backend().data(), MPFR_RNDN);
+    mpfr_agm(agm.backend().data(), T(1).backend().data(), agm.backend().data(), MPFR_RNDN);
+    const T K = ScalarTraits<T>::pi() / (2 * agm);
+    Circular circular_wide;
+    Negative negative_wide;
+    const Circular* circular = nullptr;
+    const Negative* negative = nullptr;
+    if (circular_in) {
+      circular_wide = {wide(circular_in->n), wide(circular_in->one_minus_n), wide(circular_in->n_minus_m),
+                       wide(circular_in->complete_pix)};
+      circular = &circular_wide;
+    }
+    if (negative_in) {
+      negative_wide = {wide(negative_in->nu), wide(negative_in->complete_pi)};
+      negative = &negative_wide;
+    }
+    if (!(q <= T(0.5))) return;
+    if (circular && !(circular->one_minus_n >= T(1) / 1024 && circular->n_minus_m > 0)) return;
+    if (negative && !(negative->nu > 0 && negative->nu <= T(1024))) return;
+    lin_D_ = wide(mod.D()) / K;
+    // b = agm B with B = F(asin s | m1) = s RF(cn^2, dn^2, 1), sn, cn, dn of parameter m1 at B
+    // written without cancellation.
+    const auto shifts = [&](const T& sn2, const T& cn2, const T& dn2) {
+      const T two_b = 2 * agm * sqrt(sn2) * detail::carlson_rf<T>(cn2, dn2, T(1));
+      return std::array<T, 2>{cosh(two_b), sinh(two_b)};
+    };
+    std::array<T, 2> h1{T(1), T(0)}, h2{T(1), T(0)};
+    if (circular) {
+      const T &n = circular->n, &n1 = circular->one_minus_n, &nm = circular->n_minus_m;
+      // sn^2 = (n - m)/(n m1), cn^2 = m (1 - n)/(n m1), dn^2 = m/n.
+      h1 = shifts(nm / (n * m1), m * n1 / (n * m1), m / n);
+      per1_ = 1 / sqrt(n * nm * n1);
+      lin1_ = circular->complete_pix / K;
+      has1_ = true;
+    }
+    if (negative) {
+      const T& nu = negative->nu;
+      // sn^2 = nu/(m + nu), cn^2 = m/(m + nu), dn^2 = m (1 + nu)/(m + nu).
+      h2 = shifts(nu / (m + nu), m / (m + nu), m * (1 + nu) / (m + nu));
+      per2_ = sqrt(nu / ((m + nu) * (1 + nu)));
+      lin2_ = negative->complete_pi / K;
+      has2_ = true;
+    }
+    // Terms k = 1, 2, ...: q^(k^2), cosh(2kb), sinh(2kb) by recurrence (sums of positive terms).
+    T qk2 = q, q_step = q * q * q;  // q^(k^2), q^(2k + 1)
+    const T q2 = q * q;
+    std::array<T, 2> hk1 = h1, hk2 = h2;
+    const T stop = eps / 64;
+    bool more1 = has1_, more2 = has2_;
+    for (int k = 1; k <= 100000; ++k) {
+      const T sign = (k % 2 == 0) ? T(1) : T(-1);
+      t4_.push_back(2 * sign * qk2);
+      z4_.push_back(-4 * sign * T(k) * qk2 * agm / m);
+      if (more1) {
+        c1_.push_back(2 * qk2 * hk1[0]);
+        s1_.push_back(2 * qk2 * hk1[1]);
+        more1 = c1_.back() > stop * c1_.front() || s1_.back() > stop * s1_.front();
+      }
+      if (more2) {
+        c2_.push_back(2 * sign * qk2 * hk2[0]);
+        s2_.push_back(2 * sign * qk2 * hk2[1]);
+        more2 = abs(c2_.back()) > stop * abs(c2_.front()) || abs(s2_.back()) > stop * abs(s2_.front());
+      }
+      if (!more1 && !more2 && abs(t4_.back()) <= stop * abs(t4_.front()) &&
+          abs(z4_.back()) <= stop * abs(z4_.front()))
+        break;
+      qk2 *= q_step;
+      q_step *= q2;
+      hk1 = {T(hk1[0] * h1[0] + hk1[1] * h1[1]), T(hk1[1] * h1[0] + hk1[0] * h1[1])};
+      hk2 = {T(hk2[0] * h2[0] + hk2[1] * h2[1]), T(hk2[1] * h2[0] + hk2[0] * h2[1])};
+    }
+    active_ = true;
+  }
+
+  bool active_ = false, has1_ = false, has2_ = false;
+  int work_bits_ = 0;               ///< precision of everything below
+  T lin_D_{0}, lin1_{0}, lin2_{0};  ///< D/K, (Pi(n) - K)/(n K), Pi(-nu)/K
+  T per1_{0}, per2_{0};             ///< coefficients of the arguments
+  std::vector<T> t4_, z4_;          ///< theta4(v) = 1 + sum t4_k cos 2kv; Z/m = sum z4_k sin 2kv / theta4
+  std::vector<T> c1_, s1_, c2_, s2_;  ///< theta3(v + i b1) = 1 + sum c1_k cos 2kv - i s1_k sin 2kv; theta4(v + i b2) alike
 };
 
 /// Amplitude reduction phi = j pi + phi_r with |phi_r| <= pi/2, and the Carlson arguments there.
@@ -187,7 +421,7 @@ ReducedAmplitude<T> reduce_amplitude(const T& phi) {
     --j;
     r += pi;
   }
-  const auto [sin_r, cos_r] = sincos(r);
+  const auto [sin_r, cos_r] = detail::fast_sincos(r);
   return {j, sin_r, cos_r};
 }
 
