@@ -13,12 +13,14 @@
 namespace {
 
 /// Every subcommand, in the order of `kirchhoff --help`.
-constexpr std::array<kirchhoff::cli::CommandRegistration, 6> kCommands{
+constexpr std::array<kirchhoff::cli::CommandRegistration, 8> kCommands{
     kirchhoff::cli::add_solve_command,
     kirchhoff::cli::add_eval_command,
     kirchhoff::cli::add_paper_command,
     kirchhoff::cli::add_basin_command_placeholder,
     kirchhoff::cli::add_precision_command_placeholder,
+    kirchhoff::cli::add_continue_command_placeholder,
+    kirchhoff::cli::add_scene_command_placeholder,
     kirchhoff::cli::add_bench_command,
 };
 
