@@ -64,16 +64,12 @@ SolveDigits solve_digits(const BoundaryProblem<T>& problem, const std::vector<T>
   const auto ends = problem.ends(x);
   const auto exact_ends = reference.ends(root);
   const double EI = to_double(reference.bending_stiffness());
-  const auto norm = [](const Vec3<Mpfr>& v) { return to_double(Mpfr(sqrt(v.squaredNorm()))); };
-  const auto vector_digits = [&](const auto& v, const Vec3<Mpfr>& e, double scale) {
-    return correct_digits(norm(to_reference(v) - e), scale, bits);
-  };
   const auto end_digits = [&](const RodSample<T>& v, const RodSample<Mpfr>& e) {
-    const double m = norm(e.moment), f = norm(e.force);
-    return SolveDigits::End{vector_digits(v.position, e.position, std::max(norm(e.position), L)),
-                            vector_digits(v.d1, e.d1, 1.0), vector_digits(v.d2, e.d2, 1.0),
-                            vector_digits(v.force, e.force, force_scale(m, f, EI)),
-                            vector_digits(v.moment, e.moment, moment_scale(m, f, EI))};
+    const double m = norm_of(e.moment), f = norm_of(e.force);
+    return SolveDigits::End{digits_against(v.position, e.position, std::max(norm_of(e.position), L), bits),
+                            digits_against(v.d1, e.d1, 1.0, bits), digits_against(v.d2, e.d2, 1.0, bits),
+                            digits_against(v.force, e.force, force_scale(m, f, EI), bits),
+                            digits_against(v.moment, e.moment, moment_scale(m, f, EI), bits)};
   };
   digits.left = end_digits(ends.first, exact_ends.first);
   digits.right = end_digits(ends.second, exact_ends.second);

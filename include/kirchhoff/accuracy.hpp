@@ -64,13 +64,22 @@ double digits_against(const T& value, const Mpfr& reference, double scale, int b
   return correct_digits(to_double(Mpfr(abs(to_reference(value) - reference))), scale, bits);
 }
 
+/// |v| as a double.
+inline double norm_of(const Vec3<Mpfr>& v) {
+  using std::sqrt;
+  return to_double(Mpfr(sqrt(v.squaredNorm())));
+}
+
+/// Digits of a vector against its reference, relative to `scale`.
+template <class T>
+double digits_against(const Vec3<T>& value, const Vec3<Mpfr>& reference, double scale, int bits) {
+  return correct_digits(norm_of(to_reference(value) - reference), scale, bits);
+}
+
 /// Digits of a vector against its reference, relative to the reference's norm.
 template <class T>
 double digits_against(const Vec3<T>& value, const Vec3<Mpfr>& reference, int bits) {
-  using std::sqrt;
-  const Vec3<Mpfr> difference = to_reference(value) - reference;
-  return correct_digits(to_double(Mpfr(sqrt(difference.squaredNorm()))), to_double(Mpfr(sqrt(reference.squaredNorm()))),
-                        bits);
+  return digits_against(value, reference, norm_of(reference), bits);
 }
 
 /// Digits of a closed-form state. Scales: z and beta 1 (z is a cosine); alpha, gamma
