@@ -42,6 +42,14 @@ if(KIRCHHOFF_BUILD_CLI)
   target_link_libraries(kirchhoff_io PUBLIC kirchhoff::kirchhoff nlohmann_json::nlohmann_json)
   target_compile_options(kirchhoff_io PRIVATE ${KIRCHHOFF_WARNINGS})
 
+  # PNG pictures (internal: the commands and the ensemble drivers).
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
+  add_library(kirchhoff_plot STATIC plot/plot_rods.cpp plot/plot_map.cpp)
+  target_include_directories(kirchhoff_plot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(kirchhoff_plot PUBLIC PkgConfig::PLPLOT)
+  target_compile_options(kirchhoff_plot PRIVATE ${KIRCHHOFF_WARNINGS})
+
   add_executable(kirchhoff_cli
     cli/main.cpp
     cli/cli_support.cpp
@@ -50,13 +58,12 @@ if(KIRCHHOFF_BUILD_CLI)
     cli/cmd_bench.cpp
     cli/cmd_placeholders.cpp
     cli/cmd_paper.cpp
-    plot/plot_rods.cpp
+    cli/cmd_basin.cpp
   )
   set_target_properties(kirchhoff_cli PROPERTIES OUTPUT_NAME kirchhoff
                         RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-  find_package(PkgConfig REQUIRED)
-  pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
-  target_link_libraries(kirchhoff_cli PRIVATE kirchhoff_io kirchhoff_bench_cases CLI11::CLI11 PkgConfig::PLPLOT)
+  target_link_libraries(kirchhoff_cli PRIVATE kirchhoff_io kirchhoff_bench_cases kirchhoff_ensembles kirchhoff_plot
+                        CLI11::CLI11)
   target_compile_options(kirchhoff_cli PRIVATE ${KIRCHHOFF_WARNINGS})
   install(TARGETS kirchhoff_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

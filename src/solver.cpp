@@ -458,9 +458,8 @@ struct ShootingResidual {
     r.assign(problem->num_residuals(), 0.0);
     return detail::evaluates(
         [&](double* out) {
-          const auto end = integrate_rk8pd(problem->initial_state(x), problem->force(x), problem->twist_ratio(),
-                                           {problem->length()}, ivp);
-          problem->end_residual<double>(end.back(), out);
+          const std::vector<double> residual = shooting_residual(*problem, x, ivp);
+          std::copy(residual.begin(), residual.end(), out);
         },
         r.data(), problem->num_residuals());
   }
@@ -473,6 +472,15 @@ struct ShootingResidual {
 };
 
 }  // namespace
+
+std::vector<double> shooting_residual(const BoundaryProblem<double>& problem, const std::vector<double>& x,
+                                      const Rk8pdOptions& ivp) {
+  const auto end = integrate_rk8pd(problem.initial_state(x), problem.force(x), problem.twist_ratio(),
+                                   {problem.length()}, ivp);
+  std::vector<double> r(static_cast<std::size_t>(problem.num_residuals()));
+  problem.end_residual<double>(end.back(), r.data());
+  return r;
+}
 
 SolveSummary<double> solve_by_shooting(const BoundaryProblem<double>& problem, const std::vector<double>& start,
                                        const SolveOptions& options, const Rk8pdOptions& ivp) {

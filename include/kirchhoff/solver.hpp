@@ -92,6 +92,12 @@ SolveSummary<T> solve(const BoundaryProblem<T>& problem, const BoundaryProblem<d
 SolveSummary<double> solve_by_shooting(const BoundaryProblem<double>& problem, const std::vector<double>& start,
                                        const SolveOptions& options, const Rk8pdOptions& ivp = {});
 
+/// The shooting baseline's residual at the unknowns x: the state at L from a GSL rk8pd
+/// integration from the left end (initial_state, force), through end_residual. The independent
+/// re-check of a closed-form solution. Throws where the integration fails.
+std::vector<double> shooting_residual(const BoundaryProblem<double>& problem, const std::vector<double>& x,
+                                      const Rk8pdOptions& ivp = {});
+
 // ---------------------------------------------------------------------------------------------
 // Generic stages (any T). The residual callback returns false where it cannot evaluate.
 

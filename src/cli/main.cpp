@@ -9,6 +9,7 @@
 
 #include "cli/cli_support.hpp"
 #include "cli/commands.hpp"
+#include "ensembles/runner.hpp"
 
 namespace {
 
@@ -17,7 +18,7 @@ constexpr std::array<kirchhoff::cli::CommandRegistration, 8> kCommands{
     kirchhoff::cli::add_solve_command,
     kirchhoff::cli::add_eval_command,
     kirchhoff::cli::add_paper_command,
-    kirchhoff::cli::add_basin_command_placeholder,
+    kirchhoff::cli::add_basin_command,
     kirchhoff::cli::add_precision_command_placeholder,
     kirchhoff::cli::add_continue_command_placeholder,
     kirchhoff::cli::add_scene_command_placeholder,
@@ -51,6 +52,8 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Under mpirun the ensemble commands split their work across the ranks (ensembles/runner.hpp).
+  const kirchhoff::ensembles::MpiSession mpi(argc, argv);
   // Ceres logs through glog; a residual it cannot evaluate (the solver's own business, reported
   // in the summary) must not spill warnings onto standard error.
   google::InitGoogleLogging(argv[0]);

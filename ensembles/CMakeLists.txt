@@ -1,0 +1,20 @@
+# The ensemble drivers (internal to the program): the runner (OpenMP threads, MPI ranks, journal),
+# basins of convergence.
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(nlohmann_json 3 REQUIRED)
+add_library(kirchhoff_ensembles STATIC runner.cpp output_file.cpp basin.cpp)
+target_include_directories(kirchhoff_ensembles PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(kirchhoff_ensembles PUBLIC kirchhoff::kirchhoff kirchhoff_plot nlohmann_json::nlohmann_json
+                      OpenMP::OpenMP_CXX)
+target_compile_options(kirchhoff_ensembles PRIVATE ${KIRCHHOFF_WARNINGS})
+if(KIRCHHOFF_WITH_MPI)
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    target_link_libraries(kirchhoff_ensembles PUBLIC MPI::MPI_CXX)
+    target_compile_definitions(kirchhoff_ensembles PRIVATE KIRCHHOFF_HAVE_MPI)
+    set(KIRCHHOFF_HAVE_MPI ON CACHE INTERNAL "the ensembles are built with MPI")
+  else()
+    message(STATUS "kirchhoff: MPI not found, ensembles run on one rank")
+    set(KIRCHHOFF_HAVE_MPI OFF CACHE INTERNAL "the ensembles are built with MPI")
+  endif()
+endif()
