@@ -118,9 +118,10 @@ struct Group {
   Equilibrium equilibrium;
 };
 
-/// Polishes the group's representative at the working precision and describes the equilibrium
-/// (integrals, energy, curvature, centreline in double; the shooting re-check).
-Equilibrium describe(const ProblemSpec& spec, const BasinOptions& options, const std::vector<std::string>& start) {
+}  // namespace
+
+Equilibrium describe_equilibrium(const ProblemSpec& spec, const BasinOptions& options,
+                                 const std::vector<std::string>& start) {
   Equilibrium e;
   SolveOptions polish = options.solve;
   polish.stages = {Stage::Polish};
@@ -167,6 +168,8 @@ Equilibrium describe(const ProblemSpec& spec, const BasinOptions& options, const
   return e;
 }
 
+namespace {
+
 /// Groups the converged starts into equilibria with ids in lexicographic order of the unknowns.
 std::vector<Equilibrium> find_equilibria(const ProblemSpec& spec, const BasinOptions& options,
                                          std::vector<BasinStart>& starts) {
@@ -185,7 +188,7 @@ std::vector<Equilibrium> find_equilibria(const ProblemSpec& spec, const BasinOpt
       if (s.residual_norm < starts[it->representative].residual_norm) it->representative = i;
     }
   }
-  for (Group& g : groups) g.equilibrium = describe(spec, options, starts[g.representative].unknowns);
+  for (Group& g : groups) g.equilibrium = describe_equilibrium(spec, options, starts[g.representative].unknowns);
   // The same shape reached with other unknowns (a family, a symmetry): one equilibrium.
   const double length = spec.rod.length.value;
   for (std::size_t a = 0; a < groups.size(); ++a)

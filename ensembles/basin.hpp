@@ -88,6 +88,11 @@ void validate_basin(const ProblemSpec& spec, const BasinOptions& options);
 /// Runs the map (on every rank; the result is complete on rank 0 only).
 BasinMap map_basin(const ProblemSpec& spec, const BasinOptions& options);
 
+/// One equilibrium at the unknowns (decimal text): polished at the working precision, then
+/// described (integrals, energy, curvature, centreline) and re-checked by shooting in double.
+Equilibrium describe_equilibrium(const ProblemSpec& spec, const BasinOptions& options,
+                                 const std::vector<std::string>& unknowns);
+
 /// The outputs: starts.csv, equilibria.json, basin.png, gallery.png in `folder` (rank 0).
 void write_basin(const BasinMap& map, const std::string& folder);
 

@@ -46,6 +46,15 @@ if(TARGET kirchhoff_io)
   add_dependencies(test_io kirchhoff_cli)
 endif()
 
+if(TARGET kirchhoff_ensembles)
+  kirchhoff_add_test(test_ensembles LABEL unit SOURCES test_ensembles.cpp)
+  target_link_libraries(test_ensembles PRIVATE kirchhoff_ensembles)
+  target_compile_definitions(test_ensembles PRIVATE KIRCHHOFF_PROGRAM="$<TARGET_FILE:kirchhoff_cli>"
+                             KIRCHHOFF_EXAMPLES="${PROJECT_SOURCE_DIR}/examples"
+                             $<$<BOOL:${KIRCHHOFF_HAVE_MPI}>:KIRCHHOFF_MPIEXEC="${MPIEXEC_EXECUTABLE}">)
+  add_dependencies(test_ensembles kirchhoff_cli)
+endif()
+
 # The exported package: install to a private prefix, build examples/consumer against it, run it.
 add_test(NAME package_consumer
   COMMAND sh -c "${CMAKE_COMMAND} --install '${PROJECT_BINARY_DIR}' --prefix '${PROJECT_BINARY_DIR}/consumer-prefix' > /dev/null && ${CMAKE_COMMAND} -S '${PROJECT_SOURCE_DIR}/examples/consumer' -B '${PROJECT_BINARY_DIR}/consumer-build' -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH='${PROJECT_BINARY_DIR}/consumer-prefix' > /dev/null && ${CMAKE_COMMAND} --build '${PROJECT_BINARY_DIR}/consumer-build' > /dev/null && '${PROJECT_BINARY_DIR}/consumer-build/consumer'")

@@ -1,0 +1,325 @@
+// The ensemble runner (threads, journal, resume, failures) and basins of convergence, in the
+// library and through `kirchhoff basin` (files, bad options, kill and resume, MPI ranks).
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "ensembles/basin.hpp"
+#include "ensembles/runner.hpp"
+#include "kirchhoff/paper_example.hpp"
+
+namespace kirchhoff::ensembles {
+namespace {
+
+class TemporaryFolder {
+ public:
+  explicit TemporaryFolder(const std::string& name)
+      : path_(std::filesystem::temp_directory_path() / (name + "-" + std::to_string(::getpid()))) {
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directories(path_);
+  }
+  ~TemporaryFolder() { std::filesystem::remove_all(path_); }
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+std::string read(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST(Runner, RecordsEveryTaskInIndexOrderAndFailuresWithoutStoppingTheOthers) {
+  RunnerOptions options;
+  options.threads = 2;
+  options.progress = false;
+  const auto records = run(
+      50,
+      [](std::size_t i) -> std::string {
+        if (i % 7 == 3) throw std::runtime_error("task " + std::to_string(i) + " refused\nwith a newline");
+        return "value " + std::to_string(i * i) + "\twith a tab";
+      },
+      options);
+  ASSERT_EQ(records.size(), 50u);
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    EXPECT_EQ(records[i].index, i);
+    if (i % 7 == 3) {
+      EXPECT_EQ(records[i].state, TaskState::Failed);
+      EXPECT_EQ(records[i].text, "task " + std::to_string(i) + " refused\nwith a newline");
+    } else {
+      EXPECT_EQ(records[i].state, TaskState::Done);
+      EXPECT_EQ(records[i].text, "value " + std::to_string(i * i) + "\twith a tab");
+    }
+  }
+}
+
+TEST(Runner, ResumeRunsOnlyWhatTheJournalDoesNotHoldAndSkipsACutLine) {
+  TemporaryFolder folder("kirchhoff-runner");
+  RunnerOptions options;
+  options.threads = 2;
+  options.progress = false;
+  options.journal = (folder.path() / "tasks.journal").string();
+  const auto text = [](std::size_t i) { return "record of " + std::to_string(i) + " \\ backslash"; };
+  const auto first = run(20, text, options);
+  // A run killed in the middle: the journal holds tasks 0..9, the last line cut short.
+  const std::string journal = read(options.journal + ".rank0");
+  std::istringstream lines(journal);
+  std::string kept, line;
+  std::set<std::size_t> journalled;
+  while (std::getline(lines, line) && journalled.size() < 10) {
+    kept += line + "\n";
+    journalled.insert(std::stoul(line.substr(0, line.find('\t'))));
+  }
+  kept += "17\tdone\t0.1\trecord of 17 cut sh";  // no newline: a write the kill interrupted
+  std::ofstream(options.journal + ".rank0", std::ios::trunc) << kept;
+
+  options.resume = true;
+  std::atomic<int> calls{0};
+  const auto resumed = run(
+      20,
+      [&](std::size_t i) {
+        ++calls;
+        return text(i);
+      },
+      options);
+  EXPECT_EQ(calls.load(), 10);
+  ASSERT_EQ(resumed.size(), 20u);
+  for (std::size_t i = 0; i < 20; ++i) {
+    EXPECT_EQ(resumed[i].state, TaskState::Done) << i;
+    EXPECT_EQ(resumed[i].text, first[i].text) << i;
+    EXPECT_EQ(resumed[i].resumed, journalled.count(i) == 1) << i;
+  }
+  // The cut line was dropped before appending: the journal now reads back whole.
+  options.resume = true;
+  calls = 0;
+  run(
+      20,
+      [&](std::size_t i) {
+        ++calls;
+        return text(i);
+      },
+      options);
+  EXPECT_EQ(calls.load(), 0);
+}
+
+BasinOptions paper_grid(int points, int threads) {
+  BasinOptions options;
+  options.axes = {BasinAxis{"M3", -2, 2, points}, BasinAxis{"P", -2, 2, points}};
+  options.solve = paper_example("10.0", "-2.0", "-2.0").solver.options;
+  options.runner.threads = threads;
+  options.runner.progress = false;
+  return options;
+}
+
+TEST(Basin, PaperExampleAtLTenFindsThePapersRootAndTheSameMapOnAnyNumberOfThreads) {
+  const ProblemSpec spec = paper_example("10.0", "-2.0", "-2.0");
+  const BasinMap one = map_basin(spec, paper_grid(9, 1));
+  const BasinMap two = map_basin(spec, paper_grid(9, 2));
+  ASSERT_EQ(one.starts.size(), 81u);
+  EXPECT_EQ(one.converged, 81);  // today's pipeline converges from every start at L = 10
+  ASSERT_EQ(one.equilibria.size(), two.equilibria.size());
+  for (std::size_t i = 0; i < one.starts.size(); ++i) {
+    EXPECT_EQ(one.starts[i].unknowns, two.starts[i].unknowns) << i;
+    EXPECT_EQ(one.starts[i].evaluations, two.starts[i].evaluations) << i;
+    EXPECT_EQ(one.starts[i].equilibrium, two.starts[i].equilibrium) << i;
+  }
+  // The paper's root (Table 1): (M3, P) = (-0.25833, -0.37407), confirmed by shooting.
+  bool found = false;
+  double shares = 0;
+  for (const Equilibrium& e : one.equilibria) {
+    shares += e.share;
+    EXPECT_TRUE(e.checked_by_shooting) << e.id << " " << e.shooting_residual_norm;
+    EXPECT_GT(e.energy, 0);
+    if (std::abs(e.unknowns_double[0] + 0.25833) < 5e-6 && std::abs(e.unknowns_double[1] + 0.37407) < 5e-6)
+      found = true;
+  }
+  EXPECT_TRUE(found);
+  EXPECT_NEAR(shares, 1.0, 1e-12);
+  // Ids in lexicographic order of the unknowns.
+  for (std::size_t k = 1; k < one.equilibria.size(); ++k)
+    EXPECT_LT(one.equilibria[k - 1].unknowns_double, one.equilibria[k].unknowns_double);
+}
+
+TEST(Basin, EnergyAndCurvatureOfAPureMomentArc) {
+  // An independent check of the quadrature: with no force and a moment 0.3 e_y, a rod clamped
+  // with d3 = e_z bends into a circular arc of curvature 0.3 with no twist: energy 0.3^2 L / 2.
+  ProblemSpec spec;
+  spec.rod.length = Decimal(10.0);
+  spec.rod.twist_ratio = Decimal(0.8);
+  spec.left = {{0.0, 0.0, 0.0}, {1.0, 0.0, 0.0}, {0.0, 1.0, 0.0}};
+  spec.right = ClampedEnd<Decimal>{spec.left.position, spec.left.d1, spec.left.d2};
+  const std::vector<std::string> arc{"0", "0", "0", "0", "0.3", "0"};  // force, moment at s = 0
+  const std::vector<double> arc_double{0, 0, 0, 0, 0.3, 0};
+  const RodSample<double> end = BoundaryProblem<double>(spec).ends(arc_double).second;
+  spec.right = ClampedEnd<Decimal>{{end.position[0], end.position[1], end.position[2]},
+                                   {end.d1[0], end.d1[1], end.d1[2]},
+                                   {end.d2[0], end.d2[1], end.d2[2]}};
+  BasinOptions options = paper_grid(1, 1);
+  options.axes = {BasinAxis{"force_x", 0, 0, 1}, BasinAxis{"moment_y", 0.3, 0.3, 1}};
+  const Equilibrium e = describe_equilibrium(spec, options, arc);
+  EXPECT_LT(e.residual_norm, 1e-12);
+  EXPECT_TRUE(e.checked_by_shooting) << e.shooting_residual_norm;
+  EXPECT_NEAR(e.energy, 0.5 * 0.09 * 10, 1e-10);
+  EXPECT_NEAR(e.max_curvature, 0.3, 1e-12);
+  EXPECT_NEAR(e.F, 0, 1e-12);
+}
+
+TEST(Basin, RefusesUnknownAxesAndEmptyGrids) {
+  const ProblemSpec spec = paper_example("10.0", "-2.0", "-2.0");
+  BasinOptions options = paper_grid(3, 1);
+  options.axes[1].unknown = "Q";
+  EXPECT_THROW(validate_basin(spec, options), InvalidInput);
+  options.axes[1].unknown = "M3";
+  EXPECT_THROW(validate_basin(spec, options), InvalidInput);
+  options = paper_grid(3, 1);
+  options.axes[0].points = 0;
+  EXPECT_THROW(validate_basin(spec, options), InvalidInput);
+  options = paper_grid(3, 1);
+  options.axes[0].to = std::nan("");
+  EXPECT_THROW(validate_basin(spec, options), InvalidInput);
+}
+
+}  // namespace
+}  // namespace kirchhoff::ensembles
+
+#ifdef KIRCHHOFF_PROGRAM
+namespace kirchhoff::ensembles {
+namespace {
+
+int run_program(const std::string& arguments, const std::filesystem::path& folder) {
+  const std::string command = std::string("'") + KIRCHHOFF_PROGRAM + "' " + arguments + " >'" +
+                              (folder / "stdout").string() + "' 2>'" + (folder / "stderr").string() + "'";
+  const int raw = std::system(command.c_str());
+  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+}
+
+/// starts.csv without its seconds column (the only one that may differ between runs).
+std::string starts_without_seconds(const std::filesystem::path& csv) {
+  std::istringstream lines(read(csv));
+  std::string out, line;
+  while (std::getline(lines, line)) {
+    std::vector<std::string> cells;
+    std::stringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+    if (cells.size() > 8) cells.erase(cells.begin() + 8);
+    for (const std::string& cell : cells) out += cell + ",";
+    out += "\n";
+  }
+  return out;
+}
+
+const std::string kPaper = std::string(KIRCHHOFF_EXAMPLES) + "/paper_L10.json";
+
+TEST(BasinProgram, WritesTheFilesOfTheContract) {
+  TemporaryFolder folder("kirchhoff-basin-files");
+  const auto out = folder.path() / "out";
+  ASSERT_EQ(run_program("basin " + kPaper + " --vary M3=-2:2,P=-2:2 --grid 6x5 --out " + out.string(), folder.path()),
+            0)
+      << read(folder.path() / "stderr");
+  std::istringstream csv(read(out / "starts.csv"));
+  std::string header;
+  std::getline(csv, header);
+  for (const char* column : {"M3", "P", "status", "equilibrium", "evaluations", "residual_norm", "seconds"})
+    EXPECT_NE(("," + header + ",").find(std::string(",") + column + ","), std::string::npos) << column;
+  int rows = 0;
+  for (std::string line; std::getline(csv, line);) ++rows;
+  EXPECT_EQ(rows, 30);
+  const nlohmann::json equilibria = nlohmann::json::parse(read(out / "equilibria.json"));
+  ASSERT_GE(equilibria["equilibria"].size(), 1u);
+  for (const auto& e : equilibria["equilibria"]) {
+    EXPECT_TRUE(e["unknowns"].contains("M3") && e["unknowns"].contains("P"));
+    EXPECT_GT(e["share"].get<double>(), 0);
+  }
+  for (const char* png : {"basin.png", "gallery.png"}) EXPECT_GT(std::filesystem::file_size(out / png), 5000u) << png;
+  // The journal is gone once the map is complete; no temporary file is left behind.
+  for (const auto& entry : std::filesystem::directory_iterator(out))
+    EXPECT_TRUE(entry.path().extension() == ".csv" || entry.path().extension() == ".json" ||
+                entry.path().extension() == ".png")
+        << entry.path();
+}
+
+TEST(BasinProgram, BadOptionsExitTwoNamingTheOption) {
+  TemporaryFolder folder("kirchhoff-basin-bad");
+  const std::string out = " --out " + (folder.path() / "out").string();
+  const std::pair<std::string, std::string> cases[] = {
+      {"--vary M3=-2:2,Q=-2:2", "--vary"},   {"--vary M3=-2:2", "--vary"},
+      {"--vary M3=-2:x,P=0:1", "--vary"},    {"--vary M3=-2:2,P=-2:2 --grid 0x4", "--grid"},
+      {"--vary M3=-2:2,P=-2:2 --grid 4y4", "--grid"}, {"--vary M3=-2:2,P=-2:2 --stages newton", "--stages"},
+      {"--vary M3=-2:2,P=-2:2 --threads -1", "--threads"}};
+  for (const auto& [arguments, option] : cases) {
+    EXPECT_EQ(run_program("basin " + kPaper + " " + arguments + out, folder.path()), 2) << arguments;
+    const std::string error = read(folder.path() / "stderr");
+    EXPECT_NE(error.find(option), std::string::npos) << arguments << ": " << error;
+  }
+  EXPECT_EQ(run_program("basin " + kPaper + " --vary M3=-2:2,P=-2:2 --out /proc/no-such-folder", folder.path()), 2);
+  EXPECT_NE(read(folder.path() / "stderr").find("--out"), std::string::npos);
+}
+
+TEST(BasinProgram, AKilledRunResumedGivesTheUninterruptedMap) {
+  TemporaryFolder folder("kirchhoff-basin-resume");
+  const std::string map = "basin " + kPaper + " --vary M3=-2:2,P=-2:2 --grid 12x12 --precision 256 --threads 2";
+  const auto whole = folder.path() / "whole", cut = folder.path() / "cut";
+  ASSERT_EQ(run_program(map + " --out " + whole.string(), folder.path()), 0);
+  // The same map killed (SIGKILL) once a few starts are journalled, then resumed.
+  const std::string command = std::string("exec '") + KIRCHHOFF_PROGRAM + "' " + map + " --out " + cut.string() +
+                              " >/dev/null 2>&1";
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const auto journal = cut / "starts.journal.rank0";
+  for (int wait = 0; wait < 3000; ++wait) {
+    std::error_code error;
+    if (std::filesystem::exists(journal, error) && std::filesystem::file_size(journal, error) > 2000) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  kill(child, SIGKILL);
+  int status = 0;
+  waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended before it could be killed";
+  EXPECT_FALSE(std::filesystem::exists(cut / "starts.csv"));
+  ASSERT_EQ(run_program(map + " --resume --out " + cut.string(), folder.path()), 0) << read(folder.path() / "stderr");
+  EXPECT_EQ(starts_without_seconds(cut / "starts.csv"), starts_without_seconds(whole / "starts.csv"));
+  nlohmann::json a = nlohmann::json::parse(read(whole / "equilibria.json"));
+  nlohmann::json b = nlohmann::json::parse(read(cut / "equilibria.json"));
+  a.erase("seconds"), b.erase("seconds");
+  EXPECT_EQ(a, b);
+}
+
+#ifdef KIRCHHOFF_MPIEXEC
+TEST(BasinProgram, TwoMpiRanksGiveTheMapOfOne) {
+  TemporaryFolder folder("kirchhoff-basin-mpi");
+  const std::string map = "basin " + kPaper + " --vary M3=-2:2,P=-2:2 --grid 8x8 --threads 1";
+  const auto one = folder.path() / "one", two = folder.path() / "two";
+  ASSERT_EQ(run_program(map + " --out " + one.string(), folder.path()), 0);
+  // CI runs as root, where OpenMPI refuses to start without these.
+  const std::string mpirun = std::string("env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 '") +
+                             KIRCHHOFF_MPIEXEC + "' --oversubscribe -np 2 '" + KIRCHHOFF_PROGRAM + "' " + map +
+                             " --out " + two.string() + " >'" + (folder.path() / "mpi.out").string() + "' 2>&1";
+  ASSERT_EQ(std::system(mpirun.c_str()), 0) << read(folder.path() / "mpi.out");
+  EXPECT_EQ(starts_without_seconds(two / "starts.csv"), starts_without_seconds(one / "starts.csv"));
+}
+#endif
+
+}  // namespace
+}  // namespace kirchhoff::ensembles
+#endif
