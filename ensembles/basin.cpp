@@ -35,6 +35,19 @@ double finite_or_nan(double x) { return std::isfinite(x) ? x : std::numeric_limi
 
 Json number_or_null(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
 
+std::vector<double> to_doubles(const std::vector<std::string>& decimals) {
+  std::vector<double> out;
+  for (const std::string& d : decimals) out.push_back(std::stod(d));
+  return out;
+}
+
+template <class T>
+std::vector<double> to_doubles(const std::vector<T>& x) {
+  std::vector<double> out;
+  for (const T& v : x) out.push_back(to_double(v));
+  return out;
+}
+
 /// One start solved at the working precision: the task of the runner. Its record is one JSON line.
 std::string solve_start(const ProblemSpec& spec, const BasinOptions& options, std::size_t index) {
   const std::size_t columns = static_cast<std::size_t>(options.axes[1].points);
@@ -49,13 +62,30 @@ std::string solve_start(const ProblemSpec& spec, const BasinOptions& options, st
     const SolveSummary<T> summary = solve<T>(problem, problem_double, start, options.solve);
     int evaluations = 0;
     for (const StageSummary& stage : summary.stages) evaluations += stage.evaluations;
-    Json unknowns = Json::array();
-    for (const T& x : summary.unknowns) unknowns.push_back(to_decimal_string(x));
+    const auto decimals = [](const std::vector<T>& x) {
+      Json out = Json::array();
+      for (const T& v : x) out.push_back(to_decimal_string(v));
+      return out;
+    };
+    // Deflation: more roots from the same start, each found pushed away from those known.
+    Json deflated = Json::array();
+    SolveOptions deflation = options.solve;
+    deflation.stages.clear();
+    for (Stage stage : options.solve.stages)
+      if (stage == Stage::Simplex || stage == Stage::Ceres) deflation.stages.push_back(stage);
+    if (summary.status == SolveStatus::Converged) deflation.deflated_roots.push_back(to_doubles(summary.unknowns));
+    for (int k = 0; k < options.deflations && !deflation.stages.empty(); ++k) {
+      const SolveSummary<T> more = solve<T>(problem, problem_double, start, deflation);
+      if (more.status != SolveStatus::Converged) break;
+      deflated.push_back(decimals(more.unknowns));
+      deflation.deflated_roots.push_back(to_doubles(more.unknowns));
+    }
     return Json{{"status", to_string(summary.status)},
                 {"termination", to_string(summary.termination)},
                 {"evaluations", evaluations},
                 {"residual_norm", number_or_null(to_double(summary.residual_norm))},
-                {"unknowns", unknowns}}
+                {"unknowns", decimals(summary.unknowns)},
+                {"deflated", deflated}}
         .dump();
   });
 }
@@ -89,13 +119,8 @@ BasinStart start_from_record(const TaskRecord& record, const BasinOptions& optio
   start.evaluations = line.at("evaluations").get<int>();
   if (!line.at("residual_norm").is_null()) start.residual_norm = line.at("residual_norm").get<double>();
   for (const Json& x : line.at("unknowns")) start.unknowns.push_back(x.get<std::string>());
+  for (const Json& root : line.at("deflated")) start.deflated_roots.push_back(root.get<std::vector<std::string>>());
   return start;
-}
-
-std::vector<double> to_doubles(const std::vector<std::string>& decimals) {
-  std::vector<double> out;
-  for (const std::string& d : decimals) out.push_back(std::stod(d));
-  return out;
 }
 
 bool same_unknowns(const std::vector<double>& a, const std::vector<double>& b, double tolerance) {
@@ -111,12 +136,24 @@ double largest_distance(const std::vector<std::array<double, 3>>& a, const std::
   return largest;
 }
 
-/// A group of converged starts with the same unknowns, before it becomes an Equilibrium.
+/// Converged results with the same unknowns, before they become an Equilibrium.
 struct Group {
-  std::vector<std::size_t> members;  ///< start indices, increasing
-  std::size_t representative = 0;    ///< the member with the smallest residual
+  std::vector<std::size_t> members;     ///< starts whose solve reached it, increasing
+  std::vector<std::string> unknowns;    ///< the representative: the smallest residual
+  double residual_norm = std::numeric_limits<double>::infinity();
+  int deflation_finds = 0;
   Equilibrium equilibrium;
 };
+
+/// The group of `unknowns` (added when new).
+Group& group_of(std::vector<Group>& groups, const std::vector<std::string>& unknowns, double tolerance) {
+  const std::vector<double> x = to_doubles(unknowns);
+  auto it = std::find_if(groups.begin(), groups.end(),
+                         [&](const Group& g) { return same_unknowns(x, to_doubles(g.unknowns), tolerance); });
+  if (it != groups.end()) return *it;
+  groups.push_back({{}, unknowns, std::numeric_limits<double>::infinity(), 0, {}});
+  return groups.back();
+}
 
 }  // namespace
 
@@ -177,18 +214,13 @@ std::vector<Equilibrium> find_equilibria(const ProblemSpec& spec, const BasinOpt
   for (std::size_t i = 0; i < starts.size(); ++i) {
     const BasinStart& s = starts[i];
     if (s.state != TaskState::Done || s.status != SolveStatus::Converged) continue;
-    const std::vector<double> x = to_doubles(s.unknowns);
-    auto it = std::find_if(groups.begin(), groups.end(), [&](const Group& g) {
-      return same_unknowns(x, to_doubles(starts[g.representative].unknowns), options.same_unknowns);
-    });
-    if (it == groups.end()) {
-      groups.push_back({{i}, i, {}});
-    } else {
-      it->members.push_back(i);
-      if (s.residual_norm < starts[it->representative].residual_norm) it->representative = i;
-    }
+    Group& g = group_of(groups, s.unknowns, options.same_unknowns);
+    g.members.push_back(i);
+    if (s.residual_norm < g.residual_norm) g.unknowns = s.unknowns, g.residual_norm = s.residual_norm;
   }
-  for (Group& g : groups) g.equilibrium = describe_equilibrium(spec, options, starts[g.representative].unknowns);
+  for (const BasinStart& s : starts)
+    for (const std::vector<std::string>& root : s.deflated_roots) ++group_of(groups, root, options.same_unknowns).deflation_finds;
+  for (Group& g : groups) g.equilibrium = describe_equilibrium(spec, options, g.unknowns);
   // The same shape reached with other unknowns (a family, a symmetry): one equilibrium.
   const double length = spec.rod.length.value;
   for (std::size_t a = 0; a < groups.size(); ++a)
@@ -196,6 +228,7 @@ std::vector<Equilibrium> find_equilibria(const ProblemSpec& spec, const BasinOpt
       if (largest_distance(groups[a].equilibrium.centreline, groups[b].equilibrium.centreline) <=
           options.same_shape * length) {
         groups[a].members.insert(groups[a].members.end(), groups[b].members.begin(), groups[b].members.end());
+        groups[a].deflation_finds += groups[b].deflation_finds;
         groups.erase(groups.begin() + static_cast<std::ptrdiff_t>(b));
       }
   std::sort(groups.begin(), groups.end(), [](const Group& a, const Group& b) {
@@ -211,8 +244,9 @@ std::vector<Equilibrium> find_equilibria(const ProblemSpec& spec, const BasinOpt
       starts[i].equilibrium = e.id;
       evaluations += starts[i].evaluations;
     }
+    e.deflation_finds = groups[id].deflation_finds;
     e.share = static_cast<double>(e.starts) / static_cast<double>(starts.size());
-    e.mean_evaluations = evaluations / e.starts;
+    e.mean_evaluations = e.starts > 0 ? evaluations / e.starts : 0.0;
     equilibria.push_back(std::move(e));
   }
   return equilibria;
@@ -310,6 +344,7 @@ void write_equilibria_json(const BasinMap& map, const std::string& path) {
               {"unknowns", unknowns},
               {"share", e.share},
               {"starts", e.starts},
+              {"deflation_finds", e.deflation_finds},
               {"mean_evaluations", e.mean_evaluations},
               {"residual_norm", number_or_null(e.residual_norm)},
               {"shooting_residual_norm", number_or_null(e.shooting_residual_norm)},

@@ -35,6 +35,10 @@ struct BasinOptions {
   /// An equilibrium counts as re-checked when the shooting baseline's residual (rk8pd at
   /// relative tolerance 1e-12) at its unknowns is below this.
   double shooting_tolerance = 1e-6;
+  /// After each start's solve, up to this many further solves from the same start with the
+  /// roots found so far deflated (SolveOptions::deflated_roots; simplex and ceres stages): the
+  /// catalogue of equilibria grows, the basins (first root per start) do not change.
+  int deflations = 0;
 };
 
 /// What one start became.
@@ -48,6 +52,8 @@ struct BasinStart {
   double seconds = 0;
   std::vector<std::string> unknowns;  ///< the result, every digit of the working precision
   int equilibrium = -1;               ///< its id; -1 when it did not converge
+  /// Further roots found from this start by deflation (BasinOptions::deflations), in order.
+  std::vector<std::vector<std::string>> deflated_roots;
   std::string error;                  ///< why the task failed (state Failed)
 };
 
@@ -65,6 +71,7 @@ struct Equilibrium {
   double share = 0;          ///< converged starts that reached it / all starts
   double mean_evaluations = 0;
   int starts = 0;            ///< starts that reached it
+  int deflation_finds = 0;   ///< times deflation found it (from starts that reached another)
   /// The centreline at 65 equally spaced points (problem units), for the gallery.
   std::vector<std::array<double, 3>> centreline;
 };

@@ -12,6 +12,8 @@
 #include <ceres/ceres.h>
 
 #include <array>
+#include <optional>
+#include <tuple>
 #include <cstdio>
 #include <functional>
 #include <new>
@@ -31,8 +33,10 @@ std::string to_string(SolveStatus status) {
 }
 
 namespace {
-constexpr std::array<std::pair<Stage, const char*>, 3> kStageNames{
-    {{Stage::Simplex, "simplex"}, {Stage::Ceres, "ceres"}, {Stage::Polish, "polish"}}};
+constexpr std::array<std::pair<Stage, const char*>, 4> kStageNames{{{Stage::Simplex, "simplex"},
+                                                                    {Stage::Ceres, "ceres"},
+                                                                    {Stage::Polish, "polish"},
+                                                                    {Stage::Continuation, "continuation"}}};
 }  // namespace
 
 std::string to_string(Stage stage) {
@@ -44,7 +48,7 @@ std::string to_string(Stage stage) {
 Stage stage_from_string(const std::string& name, const std::string& field) {
   for (const auto& [s, known] : kStageNames)
     if (name == known) return s;
-  throw InvalidInput(field, "unknown stage '" + name + "' (expected simplex, ceres or polish)");
+  throw InvalidInput(field, "unknown stage '" + name + "' (expected simplex, ceres, polish or continuation)");
 }
 
 std::string to_string(Termination termination) {
@@ -83,6 +87,17 @@ void SolveOptions::validate() const {
   require(polish.max_iterations >= 1, "polish.max_iterations", "must be >= 1");
   require(polish.max_halvings >= 0, "polish.max_halvings", "must be >= 0");
   non_negative(polish.step_floor_ulps, "polish.step_floor_ulps");
+  const ContinuationOptions& c = continuation;
+  require(c.initial_fraction > 0 && c.initial_fraction < 1, "continuation.initial_fraction", "must be in (0, 1)");
+  require(c.min_step > 0 && c.min_step <= c.initial_step && c.initial_step <= c.max_step && c.max_step <= 1,
+          "continuation.initial_step", "needs 0 < min_step <= initial_step <= max_step <= 1");
+  require(c.max_steps >= 1, "continuation.max_steps", "must be >= 1");
+  positive(deflation_shift, "deflation_shift");
+  for (std::size_t i = 0; i < deflated_roots.size(); ++i)
+    for (double v : deflated_roots[i])
+      require(std::isfinite(v), "deflated_roots[" + std::to_string(i) + "]", "must be finite");
+  positive(c.corrector_tolerance, "continuation.corrector_tolerance");
+  positive(c.max_jump, "continuation.max_jump");
   positive(divergence_bound, "divergence_bound");
   require(std::isfinite(rank_threshold) && rank_threshold > 0 && rank_threshold < 1, "rank_threshold",
           "must be in (0, 1)");
@@ -107,12 +122,28 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-/// Cost for the minimisers: +infinity where the residual cannot be evaluated.
+/// The deflation factor m(x) = prod_i (1 / |x - x_i|^2 + shift) of SolveOptions::deflated_roots
+/// (1 without roots); S may be a ceres::Jet.
+template <class S>
+S deflation_factor(const S* x, const SolveOptions& options) {
+  S m(1);
+  for (const std::vector<double>& root : options.deflated_roots) {
+    S distance2(0);
+    for (std::size_t j = 0; j < root.size(); ++j) distance2 += (x[j] - root[j]) * (x[j] - root[j]);
+    m *= S(1) / distance2 + S(options.deflation_shift);
+  }
+  return m;
+}
+
+/// Cost for the minimisers: +infinity where the residual cannot be evaluated; deflated when
+/// options name deflated roots.
 template <class T>
-T cost_or_infinity(const BoundaryProblem<T>& problem, const std::vector<T>& x) {
+T cost_or_infinity(const BoundaryProblem<T>& problem, const std::vector<T>& x, const SolveOptions& options) {
   std::vector<T> r;
   if (!detail::try_residual(problem, x, r)) return T(std::numeric_limits<double>::infinity());
-  return detail::half_squared_norm(r);
+  if (options.deflated_roots.empty()) return detail::half_squared_norm(r);
+  const T m = deflation_factor(x.data(), options);
+  return m * m * detail::half_squared_norm(r);
 }
 
 /// Initial simplex steps: max(min_step, step_fraction |x_j|) (scaled units).
@@ -201,21 +232,23 @@ std::vector<double> simplex_gsl(const CostFunction& cost, const std::vector<doub
 template <int kResiduals, int kUnknowns>
 struct CeresResidual {
   const BoundaryProblem<double>* problem;
+  const SolveOptions* options;  ///< its deflated roots, if any
   template <class J>
   bool operator()(const J* x, J* r) const {
     // residual() may write as many entries as any kind has (the kind is a run-time value there):
     // a buffer of that size keeps the compiler's bounds analysis of r exact.
     std::array<J, kMaxResiduals> buffer;
     if (!detail::evaluates([&](J* out) { problem->residual<J>(x, out); }, buffer.data(), kResiduals)) return false;
-    std::copy(buffer.begin(), buffer.begin() + kResiduals, r);
+    const J m = options->deflated_roots.empty() ? J(1) : deflation_factor(x, *options);
+    for (int i = 0; i < kResiduals; ++i) r[i] = m * buffer[static_cast<std::size_t>(i)];
     return true;
   }
 };
 
 template <int kResiduals, int kUnknowns>
-ceres::CostFunction* make_cost_function(const BoundaryProblem<double>& problem) {
+ceres::CostFunction* make_cost_function(const BoundaryProblem<double>& problem, const SolveOptions& options) {
   return new ceres::AutoDiffCostFunction<CeresResidual<kResiduals, kUnknowns>, kResiduals, kUnknowns>(
-      new CeresResidual<kResiduals, kUnknowns>{&problem});
+      new CeresResidual<kResiduals, kUnknowns>{&problem, &options});
 }
 
 /// Levenberg-Marquardt on one residual block (the cost function is taken over by Ceres).
@@ -249,10 +282,150 @@ std::vector<double> ceres_refine(const BoundaryProblem<double>& problem, std::ve
   ceres::CostFunction* cost = std::visit(
       [&](const auto& end) {
         using End = std::decay_t<decltype(end)>;
-        return make_cost_function<End::num_residuals, End::num_unknowns>(problem);
+        return make_cost_function<End::num_residuals, End::num_unknowns>(problem, options);
       },
       problem.problem().right);
   return ceres_minimise(cost, std::move(x), options, stage);
+}
+
+// --- Continuation: homotopy from an easy problem to the given one ---
+
+/// The problem at homotopy parameter t in (0, 1] (t = 1: `given`): clamped-loaded, a rod of
+/// length t L under the same loads; clamped-position, length and chord t times theirs under the
+/// same tension; clamped-pinned and clamped-clamped, the right end moved from where the straight
+/// rod ends (t = 0) to the given one: position along the line, frame by slerp.
+std::optional<Problem<double>> homotopy_problem(const Problem<double>& given, double t) {
+  Problem<double> p = given;
+  const Vec3<double> d1 = given.left.d1.normalized(), d2 = given.left.d2.normalized(), d3 = d1.cross(d2);
+  const Vec3<double> straight_end = given.left.position + given.rod.length * d3;
+  const auto move_position = [&](Vec3<double>& position) { position = straight_end + t * (position - straight_end); };
+  return std::visit(
+      [&](auto& end) -> std::optional<Problem<double>> {
+        using End = std::decay_t<decltype(end)>;
+        if constexpr (std::is_same_v<End, LoadedEnd<double>>) {
+          p.rod.length = t * given.rod.length;
+          return p;
+        } else if constexpr (std::is_same_v<End, PositionEnd<double>>) {
+          // The chord scaled with the length, the tension kept: F (t L)^2 small at small t.
+          p.rod.length = t * given.rod.length;
+          end.position = given.left.position + t * (end.position - given.left.position);
+          return p;
+        } else if constexpr (std::is_same_v<End, PinnedEnd<double>>) {
+          move_position(end.position);
+          return p;
+        } else if constexpr (std::is_same_v<End, ClampedEnd<double>>) {
+          move_position(end.position);
+          Eigen::Matrix3d left, right;
+          left << d1, d2, d3;
+          const Vec3<double> e1 = end.d1.normalized(), e2 = (end.d2 - end.d2.dot(e1) * e1).normalized();
+          right << e1, e2, e1.cross(e2);
+          const Eigen::Quaterniond q =
+              Eigen::Quaterniond(left).slerp(t, Eigen::Quaterniond(right));
+          const Eigen::Matrix3d frame = q.toRotationMatrix();
+          end.d1 = frame.col(0), end.d2 = frame.col(1);
+          return p;
+        } else {
+          return std::nullopt;
+        }
+      },
+      p.right);
+}
+
+/// Levenberg-Marquardt at one point of the homotopy: the result and whether |r| <= tolerance.
+std::pair<std::vector<double>, bool> correct(const Problem<double>& at, const std::vector<double>& x,
+                                             const SolveOptions& options, double tolerance, int& evaluations) {
+  const BoundaryProblem<double> problem(at);
+  SolveOptions corrector = options;
+  corrector.deflated_roots.clear();  // the homotopy tracks its own branch
+  corrector.max_evaluations = 200;
+  StageSummary sub;
+  std::vector<double> y = ceres_refine(problem, x, corrector, sub);
+  evaluations += sub.evaluations;
+  std::vector<double> r;
+  const bool ok = detail::try_residual(problem, y, r) && !diverged(y, options.divergence_bound) &&
+                  std::sqrt(2 * detail::half_squared_norm(r)) <= tolerance;
+  return {std::move(y), ok};
+}
+
+std::vector<double> continuation_stage(const BoundaryProblem<double>& problem, std::vector<double> x,
+                                       const SolveOptions& options, StageSummary& stage) {
+  const ContinuationOptions& o = options.continuation;
+  std::vector<double> r;
+  if (detail::try_residual(problem, x, r) && std::sqrt(2 * detail::half_squared_norm(r)) <= options.tolerance) {
+    stage.termination = Termination::Converged;
+    stage.message = "already within the tolerance: nothing to continue";
+    return x;
+  }
+  const Problem<double>& given = problem.problem();
+  const bool in_length = given.kind() == ProblemKind::ClampedLoaded || given.kind() == ProblemKind::ClampedPosition;
+  if (!homotopy_problem(given, 1.0)) {
+    stage.message = "no homotopy for " + to_string(given.kind()) + "; unknowns unchanged";
+    return x;
+  }
+  const double corrector_tolerance = std::max(o.corrector_tolerance, options.tolerance);
+  int evaluations = 0;
+  double t = in_length ? o.initial_fraction : 0.0;
+  std::vector<double> at_t(x.size(), 0.0);  // the straight rod's unknowns
+  if (in_length) {
+    bool ok = false;
+    const Problem<double> first = *homotopy_problem(given, t);
+    std::tie(at_t, ok) = correct(first, x, options, corrector_tolerance, evaluations);
+    if (!ok) {  // from the short rod's own start (the kind's default), by the local stages
+      const BoundaryProblem<double> short_rod(first);
+      SolveOptions local = options;
+      local.stages = {Stage::Simplex, Stage::Ceres};
+      local.tolerance = corrector_tolerance;
+      local.deflated_roots.clear();
+      const SolveSummary<double> s = solve<double>(short_rod, short_rod, short_rod.start(), local);
+      for (const StageSummary& st : s.stages) evaluations += st.evaluations;
+      ok = s.status == SolveStatus::Converged;
+      at_t = s.unknowns;
+    }
+    if (!ok) {
+      stage.evaluations = evaluations;
+      stage.message = "the short rod's problem did not converge; unknowns unchanged";
+      return x;
+    }
+  }
+  std::vector<double> previous;
+  double t_previous = t, step = o.initial_step;
+  int steps = 0;
+  while (t < 1 && steps < o.max_steps && step >= o.min_step) {
+    ++steps;
+    const double t_next = std::min(1.0, t + step);
+    std::vector<double> predicted = at_t;  // secant predictor once two points are known
+    if (!previous.empty())
+      for (std::size_t j = 0; j < x.size(); ++j)
+        predicted[j] += (at_t[j] - previous[j]) * (t_next - t) / (t - t_previous);
+    auto [corrected, ok] = correct(*homotopy_problem(given, t_next), predicted, options,
+                                   t_next == 1.0 ? options.tolerance : corrector_tolerance, evaluations);
+    if (!ok && t_next == 1.0) {  // the given problem may not reach its tolerance in double
+      std::vector<double> r1;
+      ok = detail::try_residual(problem, corrected, r1) &&
+           std::sqrt(2 * detail::half_squared_norm(r1)) <= corrector_tolerance;
+    }
+    for (std::size_t j = 0; ok && j < x.size(); ++j)
+      ok = std::abs(corrected[j] - predicted[j]) <= o.max_jump * (1 + std::abs(predicted[j]));
+    if (!ok) {
+      step /= 2;
+      continue;
+    }
+    previous = std::move(at_t), t_previous = t;
+    at_t = std::move(corrected), t = t_next;
+    step = std::min(o.max_step, 1.5 * step);
+  }
+  stage.evaluations = evaluations;
+  std::ostringstream message;
+  message << (in_length ? "length" : "right end") << " homotopy: " << steps << " steps, ";
+  if (t < 1) {
+    message << "stopped at t = " << t << (steps >= o.max_steps ? " (maximum steps)" : " (step below min_step)");
+    stage.message = message.str();
+    if (steps >= o.max_steps) stage.termination = Termination::MaxEvaluations;
+    return x;
+  }
+  message << "reached t = 1";
+  stage.message = message.str();
+  return at_t;
 }
 
 // --- Newton polish at the working precision ---
@@ -535,7 +708,7 @@ SolveSummary<T> solve(const BoundaryProblem<T>& problem, const BoundaryProblem<d
   if (static_cast<int>(start.size()) != problem.num_unknowns())
     throw InvalidInput("start", "needs one value per unknown");
   std::vector<T> x = start;
-  const auto cost = [&](const std::vector<T>& y) { return cost_or_infinity(problem, y); };
+  const auto cost = [&](const std::vector<T>& y) { return cost_or_infinity(problem, y, options); };
   out.initial_cost = cost(x);
   const T target_cost = T(options.tolerance) * T(options.tolerance) / 2;
 
@@ -550,7 +723,7 @@ SolveSummary<T> solve(const BoundaryProblem<T>& problem, const BoundaryProblem<d
           // the working precision.
           const double size_tolerance = last ? 0.0 : options.simplex.size_tolerance;
           const CostFunction cost_double = [&](const std::vector<double>& y) {
-            return cost_or_infinity(problem_double, y);
+            return cost_or_infinity(problem_double, y, options);
           };
           if constexpr (std::is_same_v<T, double>) {
             return simplex_gsl(cost_double, x, target_cost, size_tolerance, options.max_evaluations, options.simplex,
@@ -570,6 +743,12 @@ SolveSummary<T> solve(const BoundaryProblem<T>& problem, const BoundaryProblem<d
             return convert<T>(ceres_refine(problem_double, to_doubles(x), options, stage));
           }
         case Stage::Polish: return newton_polish(problem, x, options, stage);
+        case Stage::Continuation:
+          if constexpr (std::is_same_v<T, double>) {
+            return continuation_stage(problem_double, x, options, stage);
+          } else {
+            return convert<T>(continuation_stage(problem_double, to_doubles(x), options, stage));
+          }
       }
       return x;
     }));

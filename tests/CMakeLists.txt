@@ -38,6 +38,7 @@ kirchhoff_add_test(test_precision_threads LABEL mpfr SOURCES test_precision_thre
 target_link_libraries(test_precision_threads PRIVATE Threads::Threads)
 kirchhoff_add_test(test_weak_force LABEL unit SOURCES test_weak_force.cpp)
 kirchhoff_add_test(test_reference_table LABEL unit SOURCES test_reference_table.cpp)
+kirchhoff_add_test(test_robustness LABEL unit SOURCES test_robustness.cpp)
 target_compile_definitions(test_reference_table PRIVATE KIRCHHOFF_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 if(TARGET kirchhoff_io)
   kirchhoff_add_test(test_io LABEL unit SOURCES test_io.cpp)

@@ -13,9 +13,15 @@ enum class Stage {
   Simplex,  ///< Nelder-Mead on the cost |r|^2/2 (GSL nmsimplex2 in double before a derivative stage)
   Ceres,    ///< Levenberg-Marquardt on r with exact (Jet) derivatives, in double
   Polish,   ///< Newton (minimum-norm Gauss-Newton) at the working precision
+  /// Homotopy from an easy problem to the given one, run only when the unknowns do not yet meet
+  /// the tolerance (a fallback: a converged result is never moved): clamped-loaded and
+  /// clamped-position from a short rod (length, and chord), clamped-pinned and clamped-clamped
+  /// from the straight rod (right end); in
+  /// double, secant predictor and Levenberg-Marquardt corrector with step control.
+  Continuation,
 };
 std::string to_string(Stage stage);
-/// Throws InvalidInput(field, ...) for a name other than simplex, ceres, polish.
+/// Throws InvalidInput(field, ...) for a name other than simplex, ceres, polish, continuation.
 Stage stage_from_string(const std::string& name, const std::string& field = "solver.stages");
 
 /// Why a stage or a solve stopped.
@@ -42,6 +48,22 @@ struct CeresStageOptions {
   double parameter_tolerance = 1e-17;  ///< relative step; below double's epsilon it never stops early
 };
 
+/// Stage::Continuation: the homotopy parameter t runs from its start to 1 (the given problem).
+struct ContinuationOptions {
+  /// clamped-loaded, clamped-position: the first rod is this fraction of the length long (t0); the others start
+  /// at t = 0, the straight rod, whose unknowns are 0.
+  double initial_fraction = 0.05;
+  double initial_step = 0.05;  ///< first step in t
+  double max_step = 0.25;      ///< largest step in t
+  double min_step = 1e-6;      ///< a step halved below this ends the stage (stalled)
+  int max_steps = 400;         ///< accepted and rejected steps
+  /// |r| each intermediate corrector must reach (scaled units); the last one aims at the tolerance.
+  double corrector_tolerance = 1e-9;
+  /// A corrector that moves an unknown by more than max_jump (1 + |x_j|) from the predictor is
+  /// rejected and the step halved: it would have jumped to another branch.
+  double max_jump = 0.25;
+};
+
 struct PolishOptions {
   int max_iterations = 40;      ///< Newton steps
   int max_halvings = 12;        ///< halvings of a step that does not lower |r| before the stage stops
@@ -49,12 +71,22 @@ struct PolishOptions {
 };
 
 struct SolveOptions {
-  std::vector<Stage> stages{Stage::Simplex, Stage::Ceres};  ///< each at most once, in order
+  /// Each at most once, in order. The default was measured best on basins of the paper's example
+  /// (README, "Basins"): the local stages, then the length/right-end homotopy where they failed.
+  std::vector<Stage> stages{Stage::Simplex, Stage::Ceres, Stage::Continuation};
   double tolerance = 1e-12;     ///< target for the residual norm (scaled units)
   int max_evaluations = 5000;   ///< per stage, residual evaluations (a Jacobian counts as one)
   SimplexOptions simplex;
   CeresStageOptions ceres;
   PolishOptions polish;
+  ContinuationOptions continuation;
+  /// Deflation (Farrell, Birkisson & Funke 2015): known roots (in the order of the unknowns,
+  /// scaled units) that the simplex and ceres stages are pushed away from, by minimising
+  /// m(x) r(x) with m(x) = prod_i (1 / |x - x_i|^2 + deflation_shift), so that a solve from
+  /// the same start finds another root. The status is judged on r itself; polish and
+  /// continuation ignore it.
+  std::vector<std::vector<double>> deflated_roots;
+  double deflation_shift = 1;
   double divergence_bound = 1e8;  ///< |x_j| beyond this (scaled units) ends the solve as Diverged
   /// Compute the numerical rank of dr/dx at the result (2 n evaluations at the working precision):
   /// singular values above rank_threshold times the largest count.

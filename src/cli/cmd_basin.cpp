@@ -26,6 +26,7 @@ struct BasinCommandOptions {
   std::optional<int> precision_bits;
   std::string out;
   bool resume = false;
+  int deflate = 0;
 };
 
 std::vector<std::string> split(const std::string& text, char separator) {
@@ -90,6 +91,8 @@ int run_basin(const BasinCommandOptions& command) {
     for (const std::string& name : split(command.stages, ','))
       options.solve.stages.push_back(stage_from_string(name, "--stages"));
   }
+  if (command.deflate < 0 || command.deflate > 20) throw InvalidInput("--deflate", "must be from 0 to 20");
+  options.deflations = command.deflate;
   if (command.threads < 0) throw InvalidInput("--threads", "must be >= 0 (0: all cores)");
   options.runner.threads = command.threads;
   options.runner.resume = command.resume;
@@ -112,7 +115,9 @@ int run_basin(const BasinCommandOptions& command) {
     std::cout << "  #" << e.id << "  ";
     for (std::size_t k = 0; k < map.unknown_names.size(); ++k)
       std::cout << map.unknown_names[k] << " = " << e.unknowns_double[k] << "  ";
-    std::cout << "share " << 100 * e.share << " %, energy " << e.energy << ", shooting residual "
+    std::cout << "share " << 100 * e.share << " %";
+    if (e.deflation_finds > 0) std::cout << " (+" << e.deflation_finds << " by deflation)";
+    std::cout << ", energy " << e.energy << ", shooting residual "
               << e.shooting_residual_norm << (e.checked_by_shooting ? "" : " (NOT confirmed by shooting)") << '\n';
   }
   if (map.failed_tasks > 0) std::cout << "  " << map.failed_tasks << " starts failed (see the error column)\n";
@@ -137,6 +142,8 @@ Command add_basin_command(CLI::App& app) {
       ->required();
   command->add_option("--grid", options->grid, "starts per unknown, NxM (default 32x32)");
   command->add_option("--stages", options->stages, "stages of each solve, as simplex,ceres (default: the file's)");
+  command->add_option("--deflate", options->deflate,
+                      "after each start's solve, look for up to K more roots from it by deflation (default 0)");
   command->add_option("--threads", options->threads, "OpenMP threads per rank (default 0: all cores)");
   add_precision_option(*command, options->precision_bits);
   command->add_option("--out", options->out, "output folder")->required();

@@ -316,6 +316,15 @@ SolverSpec read_solver(const json& node, const std::string& path, const std::set
     read_optional(r, "max_halvings", o.polish.max_halvings);
     read_optional(r, "step_floor_ulps", o.polish.step_floor_ulps);
   });
+  stage_object("continuation", [&](ObjectReader& r) {
+    read_optional(r, "initial_fraction", o.continuation.initial_fraction);
+    read_optional(r, "initial_step", o.continuation.initial_step);
+    read_optional(r, "max_step", o.continuation.max_step);
+    read_optional(r, "min_step", o.continuation.min_step);
+    read_optional(r, "max_steps", o.continuation.max_steps);
+    read_optional(r, "corrector_tolerance", o.continuation.corrector_tolerance);
+    read_optional(r, "max_jump", o.continuation.max_jump);
+  });
   reader.finish();
   o.validate();
   return solver;
@@ -325,7 +334,7 @@ SolverSpec read_solver(const json& node, const std::string& path, const std::set
 const std::set<std::string>& problem_solver_keys() {
   static const std::set<std::string> keys{"stages",   "precision_bits",   "tolerance",      "max_evaluations",
                                           "simplex",  "ceres",            "polish",         "divergence_bound",
-                                          "rank_threshold"};
+                                          "rank_threshold", "continuation"};
   return keys;
 }
 

@@ -1,0 +1,151 @@
+// Random boundary problems of every kind, each made from a known rod (fixed seed), solved from
+// the kind's default start by the default pipeline; every converged answer re-checked by the
+// shooting baseline (rk8pd). The figures are the README's "Robustness" table.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "kirchhoff/boundary.hpp"
+#include "kirchhoff/solver.hpp"
+#include "support/problems.hpp"
+
+namespace kirchhoff {
+namespace {
+
+Decimal3 dec3(const Vec3<double>& v) { return {v[0], v[1], v[2]}; }
+
+/// A random rod: length in [0.5, 5], twist ratio in [0.6, 1], a random clamp frame at a random
+/// place, and left-end loads with |F| L^2 <= 30 and |M| L <= 6 (scaled units).
+struct RandomRod {
+  ProblemSpec base;           // clamped-clamped, right end not yet set
+  std::vector<double> loads;  // force (3), moment (3) at s = 0, global
+};
+
+Vec3<double> random_direction(std::mt19937_64& random) {
+  std::normal_distribution<double> normal;
+  Vec3<double> v(normal(random), normal(random), normal(random));
+  return v.normalized();
+}
+
+RandomRod random_rod(std::mt19937_64& random) {
+  std::uniform_real_distribution<double> unit(0, 1);
+  RandomRod rod;
+  const double length = 0.5 + 4.5 * unit(random);
+  rod.base.rod.length = Decimal(length);
+  rod.base.rod.twist_ratio = Decimal(0.6 + 0.4 * unit(random));
+  const Vec3<double> d1 = random_direction(random);
+  const Vec3<double> d2 = (random_direction(random).cross(d1)).normalized();
+  const Vec3<double> origin(unit(random) - 0.5, unit(random) - 0.5, unit(random) - 0.5);
+  rod.base.left = {dec3(origin), dec3(d1), dec3(d2)};
+  const Vec3<double> force = random_direction(random) * (30 * unit(random) / (length * length));
+  const Vec3<double> moment = random_direction(random) * (6 * unit(random) / length);
+  rod.loads = {force[0], force[1], force[2], moment[0], moment[1], moment[2]};
+  // The frames as decimal text: re-orthonormalised by the problem to the working precision.
+  rod.base.right = ClampedEnd<Decimal>{dec3(origin), dec3(d1), dec3(d2)};
+  return rod;
+}
+
+/// The problem of `kind` whose solution is the rod generated from rod.loads; nullopt where
+/// none can be made (clamped-pinned needs M(L) = 0, found by a fixed-point iteration on M(0)).
+std::optional<ProblemSpec> pose(RandomRod rod, ProblemKind kind) {
+  ProblemSpec spec = rod.base;
+  if (kind == ProblemKind::ClampedPinned) {
+    for (int it = 0; it < 300; ++it) {
+      const RodSample<double> right = BoundaryProblem<double>(rod.base).ends(rod.loads).second;
+      for (int i = 0; i < 3; ++i) rod.loads[3 + i] -= 0.5 * right.moment[i];
+    }
+  }
+  const RodSample<double> right = BoundaryProblem<double>(rod.base).ends(rod.loads).second;
+  switch (kind) {
+    case ProblemKind::ClampedLoaded:
+      spec.right = LoadedEnd<Decimal>{dec3(right.force), dec3(right.moment)};
+      break;
+    case ProblemKind::ClampedPosition:
+      spec.right = PositionEnd<Decimal>{dec3(right.position), Decimal(right.force.norm())};
+      break;
+    case ProblemKind::ClampedPinned:
+      if (!(right.moment.norm() < 1e-10)) return std::nullopt;
+      spec.right = PinnedEnd<Decimal>{dec3(right.position)};
+      break;
+    case ProblemKind::ClampedClamped:
+      spec.right = ClampedEnd<Decimal>{dec3(right.position), dec3(right.d1), dec3(right.d2)};
+      break;
+  }
+  return spec;
+}
+
+struct Tally {
+  int posed = 0, solved = 0, false_successes = 0;
+};
+
+/// Solves kRodsPerKind random problems of each kind (the same ones for every call) with `stages`.
+std::map<ProblemKind, Tally> run_random_problems(const std::vector<Stage>& stages) {
+  std::mt19937_64 random(20261216);
+  SolveOptions options;
+  options.stages = stages;
+  options.tolerance = 1e-10;
+  std::map<ProblemKind, Tally> tally;
+  constexpr int kRodsPerKind = 40;
+  for (ProblemKind kind : {ProblemKind::ClampedLoaded, ProblemKind::ClampedPosition, ProblemKind::ClampedPinned,
+                           ProblemKind::ClampedClamped}) {
+    Tally& t = tally[kind];
+    while (t.posed < kRodsPerKind) {
+      const std::optional<ProblemSpec> spec = pose(random_rod(random), kind);
+      if (!spec) continue;
+      ++t.posed;
+      const BoundaryProblem<double> problem(*spec);
+      const SolveSummary<double> s = solve<double>(problem, problem, problem.start(), options);
+      if (s.status != SolveStatus::Converged) {
+        if (std::getenv("KIRCHHOFF_ROBUSTNESS_VERBOSE") != nullptr && kind == ProblemKind::ClampedPosition) {
+          std::printf("  %s\n", s.BriefReport().c_str());
+          for (const StageSummary& st : s.stages) std::printf("    %s %s\n", to_string(st.stage).c_str(), st.message.c_str());
+        }
+        continue;
+      }
+      // The independent re-check: the state at L by rk8pd from the left end.
+      const std::vector<double> r = shooting_residual(problem, s.unknowns);
+      double norm = 0;
+      for (double v : r) norm += v * v;
+      if (std::sqrt(norm) <= 1e-7) {
+        ++t.solved;
+      } else {
+        ++t.false_successes;
+        ADD_FAILURE() << to_string(kind) << ": converged with |r| = " << s.residual_norm
+                      << " but shooting says " << std::sqrt(norm);
+      }
+    }
+  }
+  return tally;
+}
+
+/// Prints the tally (the README's table) and returns the solved share over all kinds.
+double report(const std::string& name, const std::map<ProblemKind, Tally>& tally) {
+  int posed = 0, solved = 0;
+  for (const auto& [kind, t] : tally) {
+    std::printf("%-28s %-18s solved %2d of %d, false successes %d\n", name.c_str(), to_string(kind).c_str(),
+                t.solved, t.posed, t.false_successes);
+    posed += t.posed, solved += t.solved;
+    EXPECT_EQ(t.false_successes, 0) << name << " " << to_string(kind);
+  }
+  std::printf("%-28s all kinds: solved %d of %d (%.1f %%)\n", name.c_str(), solved, posed, 100.0 * solved / posed);
+  return static_cast<double>(solved) / posed;
+}
+
+TEST(Robustness, RandomProblemsOfEveryKindFromTheDefaultStart) {
+  const double local = report("simplex, ceres", run_random_problems({Stage::Simplex, Stage::Ceres}));
+  const double best = report("default (+ continuation)", run_random_problems(SolveOptions{}.stages));
+  // The README's figures: 137 of 160 (85.6 %) by the local stages, 150 of 160 (93.8 %) by the
+  // default pipeline; the default must never solve fewer than the local stages alone.
+  EXPECT_GE(local, 137.0 / 160 - 1e-12);
+  EXPECT_GE(best, 150.0 / 160 - 1e-12);
+  EXPECT_GE(best, local);
+}
+
+}  // namespace
+}  // namespace kirchhoff
