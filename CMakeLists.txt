@@ -4,14 +4,19 @@ project(kirchhoff VERSION 0.1.0 LANGUAGES C CXX
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
-set(CMAKE_CXX_EXTENSIONS ON)  # gnu++20: __float128 literals for Boost's float128
+# The library's own code builds in GNU mode (gnu++20), where Boost.Math uses __float128 for
+# Binary128. Users need not: the public headers are standard C++20 (-std=c++20 -pedantic, tested
+# by consumer_pkgconfig); only <kirchhoff/binary128.hpp> asks for GNU mode.
+set(CMAKE_CXX_EXTENSIONS ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(KIRCHHOFF_BUILD_TESTS "Build the GoogleTest suites" ON)
-option(KIRCHHOFF_BUILD_BENCH "Build the Google Benchmark suite" ON)
-option(KIRCHHOFF_BUILD_CLI "Build the kirchhoff program" ON)
+# A project that adds this one with add_subdirectory gets the library only.
+option(KIRCHHOFF_BUILD_TESTS "Build the GoogleTest suites" ${PROJECT_IS_TOP_LEVEL})
+option(KIRCHHOFF_BUILD_BENCH "Build the Google Benchmark suite" ${PROJECT_IS_TOP_LEVEL})
+option(KIRCHHOFF_BUILD_CLI "Build the kirchhoff program" ${PROJECT_IS_TOP_LEVEL})
+option(KIRCHHOFF_BUILD_DOCS "The docs target: the API reference by Doxygen" ${PROJECT_IS_TOP_LEVEL})
 
 include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
@@ -20,14 +25,11 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(GSL REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(MPFR REQUIRED IMPORTED_TARGET mpfr)
-find_library(GMP_LIBRARY gmp REQUIRED)
-find_library(QUADMATH_LIBRARY NAMES quadmath libquadmath.so.0 REQUIRED)
+include(kirchhoffLibraries)
+kirchhoff_import_public_libraries()  # kirchhoff::mpfr, kirchhoff::gmp, kirchhoff::quadmath
 # Arb: the fast MPFR path's atan2 and sin-cos (src/mpfr_fast.cpp); also the tests' oracle.
-find_library(ARB_LIBRARY NAMES flint-arb arb REQUIRED)
-find_library(FLINT_LIBRARY flint REQUIRED)
-find_path(ARB_INCLUDE_DIR arb.h PATH_SUFFIXES flint REQUIRED)
+kirchhoff_import_library(arb NAMES flint-arb arb HEADER arb.h PATH_SUFFIX flint)
+kirchhoff_import_library(flint NAMES flint)
 
 # Warnings as errors in the project's own code only.
 # -Wno-restrict: GCC 12 false positive inside Boost.Multiprecision's mpfr str() (inlined into our code).
@@ -42,7 +44,17 @@ if(KIRCHHOFF_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
-# Package config: find_package(kirchhoff) gives kirchhoff::kirchhoff.
+# The API reference of include/kirchhoff (not detail/): `cmake --build build --target docs`
+# writes build/docs/html; Doxygen's warnings are errors (a ctest test runs it).
+if(KIRCHHOFF_BUILD_DOCS)
+  find_package(Doxygen REQUIRED)
+  configure_file(docs/Doxyfile.in ${CMAKE_CURRENT_BINARY_DIR}/Doxyfile @ONLY)
+  add_custom_target(docs COMMAND Doxygen::doxygen ${CMAKE_CURRENT_BINARY_DIR}/Doxyfile
+                    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR} COMMENT "API reference (Doxygen)" VERBATIM)
+endif()
+
+# The installed package: find_package(kirchhoff 0.1) gives kirchhoff::kirchhoff and
+# kirchhoff::binary128; pkg-config gives kirchhoff and kirchhoff-binary128 (relocatable).
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/kirchhoff DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT kirchhoffTargets NAMESPACE kirchhoff:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/kirchhoff)
@@ -53,4 +65,11 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/kirchhoffConfigVers
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/kirchhoffConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/kirchhoffConfigVersion.cmake
+              cmake/kirchhoffLibraries.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/kirchhoff)
+# The .pc files find the prefix from their own directory (${pcfiledir}), so the tree relocates.
+file(RELATIVE_PATH KIRCHHOFF_PC_PREFIX_FROM_PCDIR "/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/")
+foreach(pc kirchhoff kirchhoff-binary128)
+  configure_file(cmake/${pc}.pc.in ${CMAKE_CURRENT_BINARY_DIR}/${pc}.pc @ONLY)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/${pc}.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+endforeach()

@@ -1,5 +1,6 @@
 # The library: templated headers plus compiled parts (explicit instantiations, GSL/Ceres glue).
-add_library(kirchhoff_lib
+# Shared, so that Ceres, GSL, Arb and libquadmath stay private: a user links it, MPFR and GMP.
+add_library(kirchhoff_lib SHARED
   instantiations.cpp
   solver.cpp
   accuracy.cpp
@@ -9,19 +10,25 @@ add_library(kirchhoff_lib
 )
 add_library(kirchhoff::kirchhoff ALIAS kirchhoff_lib)
 set_target_properties(kirchhoff_lib PROPERTIES OUTPUT_NAME kirchhoff EXPORT_NAME kirchhoff
-                      POSITION_INDEPENDENT_CODE ON)
+                      VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 target_include_directories(kirchhoff_lib PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(kirchhoff_lib PUBLIC cxx_std_20)
-target_link_libraries(kirchhoff_lib PUBLIC
-  Eigen3::Eigen Boost::headers Ceres::ceres GSL::gsl PkgConfig::MPFR ${GMP_LIBRARY} ${QUADMATH_LIBRARY})
-target_compile_options(kirchhoff_lib PRIVATE ${KIRCHHOFF_WARNINGS})
-# Arb (Debian's libflint-arb): the elementary functions of the fast MPFR path, in mpfr_fast.cpp
-# only (its headers are not needed by users of the library; the libraries are linked).
-target_include_directories(kirchhoff_lib PRIVATE ${ARB_INCLUDE_DIR})
-target_link_libraries(kirchhoff_lib PUBLIC ${ARB_LIBRARY} ${FLINT_LIBRARY})
-install(TARGETS kirchhoff_lib EXPORT kirchhoffTargets
+target_link_libraries(kirchhoff_lib
+  PUBLIC Eigen3::Eigen Boost::headers kirchhoff::mpfr kirchhoff::gmp
+  # Arb (Debian's libflint-arb): the elementary functions of the fast MPFR path, in mpfr_fast.cpp.
+  PRIVATE Ceres::ceres GSL::gsl kirchhoff::quadmath kirchhoff::arb kirchhoff::flint)
+# Calls inside the library bind locally, as they did in the static library.
+target_compile_options(kirchhoff_lib PRIVATE ${KIRCHHOFF_WARNINGS} -fno-semantic-interposition)
+
+# <kirchhoff/binary128.hpp>: the library with libquadmath (compile in GNU mode).
+add_library(kirchhoff_binary128 INTERFACE)
+add_library(kirchhoff::binary128 ALIAS kirchhoff_binary128)
+set_target_properties(kirchhoff_binary128 PROPERTIES EXPORT_NAME binary128)
+target_link_libraries(kirchhoff_binary128 INTERFACE kirchhoff_lib kirchhoff::quadmath)
+
+install(TARGETS kirchhoff_lib kirchhoff_binary128 EXPORT kirchhoffTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 
 # Benchmark cases shared by `kirchhoff bench` and bench/kirchhoff_bench (internal).
@@ -56,7 +63,7 @@ if(KIRCHHOFF_BUILD_CLI)
                         RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
-  target_link_libraries(kirchhoff_cli PRIVATE kirchhoff_io kirchhoff_bench_cases CLI11::CLI11 PkgConfig::PLPLOT)
+  target_link_libraries(kirchhoff_cli PRIVATE kirchhoff_io kirchhoff_bench_cases kirchhoff::binary128 CLI11::CLI11 PkgConfig::PLPLOT)
   target_compile_options(kirchhoff_cli PRIVATE ${KIRCHHOFF_WARNINGS})
   install(TARGETS kirchhoff_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 #include <boost/multiprecision/eigen.hpp>
 
+#include "kirchhoff/binary128.hpp"
 #include "kirchhoff/solver.hpp"
 
 namespace kirchhoff {

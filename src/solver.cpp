@@ -1,6 +1,7 @@
 // The solve pipeline: GSL and Ceres glue, the Newton polish, and the instantiations for the
 // library's scalar types (double, long double, Binary128, Mpfr).
 
+#include "kirchhoff/binary128.hpp"
 #include "kirchhoff/solver.hpp"
 #include "kirchhoff/shooting.hpp"
 

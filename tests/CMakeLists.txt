@@ -2,16 +2,15 @@ find_package(GTest REQUIRED)
 find_package(Threads REQUIRED)
 include(GoogleTest)
 
-# Test oracle: Arb (rigorous balls) for elliptic integrals and functions.
-find_library(ARB_LIBRARY NAMES flint-arb arb REQUIRED)
-find_library(FLINT_LIBRARY flint REQUIRED)
-
 add_library(kirchhoff_test_support STATIC
   support/test_support.cpp
   support/arb_oracle.cpp
 )
-target_include_directories(kirchhoff_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} /usr/include/flint)
-target_link_libraries(kirchhoff_test_support PUBLIC kirchhoff::kirchhoff GTest::gtest ${ARB_LIBRARY} ${FLINT_LIBRARY})
+target_include_directories(kirchhoff_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The tests run every scalar: Binary128 and ceres::Jet (Ceres); Arb (rigorous balls) is the oracle
+# of elliptic integrals and functions.
+target_link_libraries(kirchhoff_test_support PUBLIC kirchhoff::binary128 Ceres::ceres GTest::gtest
+                      kirchhoff::arb kirchhoff::flint)
 target_compile_options(kirchhoff_test_support PRIVATE ${KIRCHHOFF_WARNINGS})
 
 # kirchhoff_add_test(NAME LABEL label SOURCES a.cpp ...): one GoogleTest binary, its tests

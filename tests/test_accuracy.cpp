@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "kirchhoff/accuracy.hpp"
+#include "kirchhoff/binary128.hpp"
 #include "kirchhoff/ivp.hpp"
 #include "kirchhoff/paper_example.hpp"
 #include "kirchhoff/solver.hpp"

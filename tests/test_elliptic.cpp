@@ -19,6 +19,8 @@
 #include <limits>
 #include <string>
 
+#include <ceres/jet.h>
+
 #include "support/elliptic_accuracy.hpp"
 
 namespace kirchhoff {

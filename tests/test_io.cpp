@@ -16,6 +16,7 @@
 #include "io/problem_io.hpp"
 #include "io/result_json.hpp"
 #include "io/solve_json.hpp"
+#include "kirchhoff/binary128.hpp"
 #include "kirchhoff/decimal.hpp"
 
 namespace kirchhoff {

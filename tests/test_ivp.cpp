@@ -6,6 +6,7 @@
 #include <random>
 #include <vector>
 
+#include "kirchhoff/binary128.hpp"
 #include "kirchhoff/ivp.hpp"
 #include "kirchhoff/shooting.hpp"
 

@@ -12,6 +12,9 @@
 #include <string>
 #include <vector>
 
+#include <ceres/jet.h>
+
+#include "kirchhoff/binary128.hpp"
 #include "kirchhoff/closed_form.hpp"
 
 namespace kirchhoff {

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <ceres/jet.h>
+
 #include "kirchhoff/scalar.hpp"
 
 namespace kirchhoff {

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "kirchhoff/binary128.hpp"
 #include "kirchhoff/closed_form.hpp"
 #include "kirchhoff/decimal.hpp"
 #include "kirchhoff/ivp.hpp"

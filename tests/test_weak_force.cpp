@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include <ceres/jet.h>
+
 #include "kirchhoff/boundary.hpp"
 #include "kirchhoff/solver.hpp"
 #include "support/problems.hpp"

@@ -658,3 +658,11 @@ std::vector<RodSample<D>> BoundaryProblem<D>::samples(const std::vector<D>& x, i
 }
 
 }  // namespace kirchhoff
+
+namespace kirchhoff {
+// Compiled once in src/instantiations.cpp (Binary128: binary128.hpp); the member templates
+// (place, residual, states for ceres::Jet) instantiate where they are used.
+extern template class BoundaryProblem<double>;
+extern template class BoundaryProblem<long double>;
+extern template class BoundaryProblem<Mpfr>;
+}  // namespace kirchhoff

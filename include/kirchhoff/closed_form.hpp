@@ -698,9 +698,9 @@ Vec3<T> ClosedFormRod<T>::position_by_quadrature(const T& s) const {
 }  // namespace kirchhoff
 
 namespace kirchhoff {
-// Compiled once in src/instantiations.cpp; ceres::Jet instantiates where it is used.
+// Compiled once in src/instantiations.cpp (Binary128: binary128.hpp); ceres::Jet instantiates
+// where it is used.
 extern template class ClosedFormRod<double>;
 extern template class ClosedFormRod<long double>;
-extern template class ClosedFormRod<Binary128>;
 extern template class ClosedFormRod<Mpfr>;
 }  // namespace kirchhoff

@@ -76,14 +76,12 @@ std::string to_decimal_string(const T& x) {
     return detail::shortest_to_chars(x);
   } else if constexpr (IsJet<T>::value) {
     return detail::shortest_to_chars(x.a);
-  } else if constexpr (std::is_same_v<T, Binary128>) {
-    // In scientific format Boost counts the digits after the point.
-    return x.str(std::numeric_limits<Binary128>::max_digits10 - 1, std::ios_base::scientific);
   } else if constexpr (std::is_same_v<T, Mpfr>) {
     const auto digits = mpfr_get_str_ndigits(10, mpfr_get_prec(x.backend().data()));
     return x.str(static_cast<std::streamsize>(digits) - 1, std::ios_base::scientific);
-  } else {
-    return x.str();
+  } else {  // a fixed-precision Boost.Multiprecision number (Binary128)
+    // In scientific format Boost counts the digits after the point.
+    return x.str(std::numeric_limits<T>::max_digits10 - 1, std::ios_base::scientific);
   }
 }
 

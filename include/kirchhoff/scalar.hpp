@@ -2,7 +2,8 @@
 /// Scalar types the library runs in, and the traits its algorithms take tolerances from.
 ///
 /// Every algorithm is a template on the scalar T and works for
-///   double, long double, Binary128, Mpfr (run-time precision) and ceres::Jet<double, N>.
+///   double, long double, Binary128 (<kirchhoff/binary128.hpp>), Mpfr (run-time precision) and
+///   ceres::Jet<double, N> (include <ceres/jet.h> to use it; this header only declares it).
 /// Tolerances come from `ScalarTraits<T>` static functions (never constexpr members), so that an
 /// MPFR number set to any precision at run time gets tolerances of that precision.
 /// Mpfr's precision is per thread, in bits: MpfrPrecisionGuard sets it for the calling thread,
@@ -20,16 +21,18 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <boost/math/constants/constants.hpp>
-#include <boost/multiprecision/float128.hpp>
-#include <boost/multiprecision/eigen.hpp>  // Eigen::NumTraits for Binary128
-#include <ceres/jet.h>
 
 #include "kirchhoff/detail/mpfr_backend.hpp"
 
+namespace ceres {
+// Declared only, so that this header needs no Ceres: the library's templates accept a Jet where
+// the including file has <ceres/jet.h>.
+template <typename T, int N>
+struct Jet;
+}  // namespace ceres
+
 namespace kirchhoff {
 
-/// IEEE binary128 (113-bit significand), through libquadmath.
-using Binary128 = boost::multiprecision::float128;
 /// MPFR at the calling thread's working precision in bits (MpfrPrecisionGuard), without
 /// expression templates (so `auto` is safe). See detail/mpfr_backend.hpp for the rules.
 using Mpfr = boost::multiprecision::number<detail::MpfrBackend, boost::multiprecision::et_off>;
@@ -104,14 +107,6 @@ struct ScalarTraits<Mpfr> {
   static double to_double(const Mpfr& x) { return mpfr_get_d(x.backend().data(), MPFR_RNDN); }
   /// The working precision, exactly as set by MpfrPrecisionGuard.
   static int bits() { return mpfr_working_bits(); }
-};
-
-template <>
-struct ScalarTraits<Binary128> {
-  static Binary128 epsilon() { return std::numeric_limits<Binary128>::epsilon(); }
-  static Binary128 pi() { return boost::math::constants::pi<Binary128>(); }
-  static double to_double(const Binary128& x) { return x.convert_to<double>(); }
-  static int bits() { return 113; }
 };
 
 template <int N>

@@ -7,6 +7,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "kirchhoff/binary128.hpp"
 #include "kirchhoff/scalar.hpp"
 
 namespace kirchhoff::cli {

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "kirchhoff/binary128.hpp"
 #include "kirchhoff/elliptic.hpp"
 #include "support/arb_oracle.hpp"
 
