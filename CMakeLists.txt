@@ -6,7 +6,7 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 # The library's own code builds in GNU mode (gnu++20), where Boost.Math uses __float128 for
 # Binary128. Users need not: the public headers are standard C++20 (-std=c++20 -pedantic, tested
-# by consumer_pkgconfig); only <kirchhoff/binary128.hpp> asks for GNU mode.
+# by the test package_pkgconfig); only <kirchhoff/binary128.hpp> asks for GNU mode.
 set(CMAKE_CXX_EXTENSIONS ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -45,12 +45,22 @@ if(KIRCHHOFF_BUILD_BENCH)
 endif()
 
 # The API reference of include/kirchhoff (not detail/): `cmake --build build --target docs`
-# writes build/docs/html; Doxygen's warnings are errors (a ctest test runs it).
+# writes build/docs/html, then checks that the API's types are documented member by member
+# (docs/Doxyfile-api.in). Doxygen's warnings are errors; the ctest test `docs` runs the target.
 if(KIRCHHOFF_BUILD_DOCS)
   find_package(Doxygen REQUIRED)
-  configure_file(docs/Doxyfile.in ${CMAKE_CURRENT_BINARY_DIR}/Doxyfile @ONLY)
-  add_custom_target(docs COMMAND Doxygen::doxygen ${CMAKE_CURRENT_BINARY_DIR}/Doxyfile
-                    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR} COMMENT "API reference (Doxygen)" VERBATIM)
+  foreach(doxyfile Doxyfile Doxyfile-api)
+    configure_file(docs/${doxyfile}.in ${CMAKE_CURRENT_BINARY_DIR}/${doxyfile} @ONLY)
+  endforeach()
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/docs/api-check)
+  add_custom_target(docs
+    COMMAND Doxygen::doxygen ${CMAKE_CURRENT_BINARY_DIR}/Doxyfile
+    COMMAND Doxygen::doxygen ${CMAKE_CURRENT_BINARY_DIR}/Doxyfile-api
+    COMMENT "API reference (Doxygen)" VERBATIM)
+  if(KIRCHHOFF_BUILD_TESTS)
+    add_test(NAME docs COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target docs)
+    set_tests_properties(docs PROPERTIES LABELS unit)
+  endif()
 endif()
 
 # The installed package: find_package(kirchhoff 0.1) gives kirchhoff::kirchhoff and

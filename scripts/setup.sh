@@ -10,6 +10,7 @@ packages=(
   libplplot-dev plplot-driver-cairo
   libflint-arb-dev libflint-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  doxygen
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -7,9 +7,9 @@ add_library(kirchhoff_test_support STATIC
   support/arb_oracle.cpp
 )
 target_include_directories(kirchhoff_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# The tests run every scalar: Binary128 and ceres::Jet (Ceres); Arb (rigorous balls) is the oracle
-# of elliptic integrals and functions.
-target_link_libraries(kirchhoff_test_support PUBLIC kirchhoff::binary128 Ceres::ceres GTest::gtest
+# The tests run every scalar (Binary128, ceres::Jet), compare with GSL, and take Arb (rigorous
+# balls) as the oracle of elliptic integrals and functions.
+target_link_libraries(kirchhoff_test_support PUBLIC kirchhoff::binary128 Ceres::ceres GSL::gsl GTest::gtest
                       kirchhoff::arb kirchhoff::flint)
 target_compile_options(kirchhoff_test_support PRIVATE ${KIRCHHOFF_WARNINGS})
 
@@ -45,10 +45,21 @@ if(TARGET kirchhoff_io)
   add_dependencies(test_io kirchhoff_cli)
 endif()
 
-# The exported package: install to a private prefix, build examples/consumer against it, run it.
-add_test(NAME package_consumer
-  COMMAND sh -c "${CMAKE_COMMAND} --install '${PROJECT_BINARY_DIR}' --prefix '${PROJECT_BINARY_DIR}/consumer-prefix' > /dev/null && ${CMAKE_COMMAND} -S '${PROJECT_SOURCE_DIR}/examples/consumer' -B '${PROJECT_BINARY_DIR}/consumer-build' -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH='${PROJECT_BINARY_DIR}/consumer-prefix' > /dev/null && ${CMAKE_COMMAND} --build '${PROJECT_BINARY_DIR}/consumer-build' > /dev/null && '${PROJECT_BINARY_DIR}/consumer-build/consumer'")
-set_tests_properties(package_consumer PROPERTIES LABELS slow TIMEOUT 600)
+# The package as users take it (tests/package/consumer.cmake, examples/consumer): a fresh install
+# into a prefix inside the build tree, then the consumer against it by find_package and by
+# pkg-config with plain -std=c++20, and against the source tree by add_subdirectory (which
+# compiles the library again, with the build's compiler launcher).
+set(package_prefix ${PROJECT_BINARY_DIR}/package-prefix)
+foreach(mode install cmake pkgconfig subdirectory)
+  add_test(NAME package_${mode}
+    COMMAND ${CMAKE_COMMAND} -DMODE=${mode} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
+            -DPREFIX=${package_prefix} -DLIBDIR=${CMAKE_INSTALL_LIBDIR} -DWORK_DIR=${PROJECT_BINARY_DIR}/consumer-${mode}
+            -DCXX=${CMAKE_CXX_COMPILER} -DBUILD_TYPE=$<CONFIG> "-DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/package/consumer.cmake)
+endforeach()
+set_tests_properties(package_install PROPERTIES LABELS package FIXTURES_SETUP kirchhoff_package)
+set_tests_properties(package_cmake package_pkgconfig PROPERTIES LABELS package FIXTURES_REQUIRED kirchhoff_package)
+set_tests_properties(package_subdirectory PROPERTIES LABELS "package;slow" TIMEOUT 1200)
 
 # The generator of tests/data/reference_states.txt (run by hand; see its header).
 add_executable(make_reference_states EXCLUDE_FROM_ALL data/make_reference_states.cpp)

@@ -1,4 +1,5 @@
 #pragma once
+/// \file
 /// Estimated correct digits of every reported result (issue 8, section 2).
 ///
 /// A result at p bits is compared with the same quantity at reference_bits(p) = p + max(32, p/2)

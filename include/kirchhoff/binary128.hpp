@@ -1,4 +1,5 @@
 #pragma once
+/// \file
 /// IEEE binary128 (113-bit significand, libquadmath) as a scalar of the library: the type, its
 /// ScalarTraits and the declarations of its compiled instantiations. Optional: the other headers
 /// do not need it. It needs what the library was compiled with: GCC's GNU mode (-std=gnu++20;

@@ -1,4 +1,5 @@
 #pragma once
+/// \file
 /// Boundary conditions as residual vectors over named unknowns (paper Sec. 3), one interface for
 /// every kind of problem.hpp. A BoundaryProblem<D> is built from a typed Problem<D> (or a
 /// ProblemSpec, converted by to_problem), validates it naming the field, and holds the data in the
@@ -30,9 +31,9 @@ namespace kirchhoff {
 /// A closed-form rod placed in the global frame: global = origin + axes * (XYZ coordinates).
 template <class S>
 struct PlacedRod {
-  Mat3<S> axes;  ///< columns X, Y, Z in global coordinates
-  Vec3<S> origin;
-  RodParameters<S> parameters;
+  Mat3<S> axes;                 ///< columns X, Y, Z in global coordinates
+  Vec3<S> origin;               ///< R(0) in global coordinates
+  RodParameters<S> parameters;  ///< the closed form's integrals and initial angles
 };
 
 /// The solved rod at one arc length, in the global frame and the units of the problem: the
@@ -41,9 +42,13 @@ struct PlacedRod {
 template <class T>
 struct RodSample {
   T s{0};                        ///< arc length from the left end
-  Vec3<T> position, d1, d2, d3;  ///< centreline and directors (d3 the tangent)
+  Vec3<T> position;              ///< centreline
+  Vec3<T> d1;                    ///< first director
+  Vec3<T> d2;                    ///< second director
+  Vec3<T> d3;                    ///< tangent, d3 = d1 x d2
   Vec3<T> kappa;                 ///< body-frame curvatures kappa1, kappa2 and twist kappa3, 1/length
-  Vec3<T> force, moment;         ///< internal force and moment (force constant along the rod)
+  Vec3<T> force;                 ///< internal force (constant along the rod)
+  Vec3<T> moment;                ///< internal moment
 };
 
 namespace detail {
@@ -381,6 +386,10 @@ void validate_rod(const Rod<T>& rod) {
 /// The most Taylor steps of one weak-force state (BoundaryProblem::states).
 inline constexpr long kWeakForceSteps = 50000;
 
+/// A boundary-value problem in the scalar D, validated, with one model per kind: its unknowns,
+/// default start, residual (for any S: D, or ceres::Jet for derivatives) and the solved rod
+/// (samples(), ends()). Scaled units inside, problem units in what it returns as RodSample.
+/// Compiled for double, long double, Binary128 and Mpfr.
 template <class D>
 class BoundaryProblem {
  public:
@@ -395,11 +404,14 @@ class BoundaryProblem {
 
   /// The problem as posed (units of the problem, frames as given).
   const Problem<D>& problem() const { return problem_; }
-  ProblemKind kind() const { return problem_.kind(); }
+  ProblemKind kind() const { return problem_.kind(); }  ///< of the problem
+  /// Size of the solver's vector (the kind's, or 2 for degenerate clamped-loaded).
   int num_unknowns() const { return static_cast<int>(unknown_names().size()); }
+  /// Size of the residual.
   int num_residuals() const {
     return std::visit([](const auto& end) { return end.num_residuals; }, problem_.right);
   }
+  /// The unknowns, in the order of the solver's vector.
   const std::vector<std::string>& unknown_names() const {
     return std::visit([](const auto& model) -> const std::vector<std::string>& { return model.unknown_names(); },
                       model_);
@@ -415,8 +427,8 @@ class BoundaryProblem {
   /// The problem's start where it names an unknown, else the kind's default (LoadedModel: the
   /// straight-rod estimate of the left-end moment; the others: a tension 1/L^2 along the chord).
   const std::vector<D>& start() const { return start_; }
-  const D& length() const { return rod_.length; }
-  const D& twist_ratio() const { return rod_.twist_ratio; }
+  const D& length() const { return rod_.length; }            ///< L, scaled
+  const D& twist_ratio() const { return rod_.twist_ratio; }  ///< b
   /// EI in the units of the problem (1 for a scaled rod).
   const D& bending_stiffness() const { return problem_.rod.bending_stiffness; }
   /// Largest component change made to make the given frames orthonormal (nearest_orthonormal).
@@ -452,8 +464,12 @@ class BoundaryProblem {
   /// s = 0 and the force, so that they exist wherever end_state does (also at force = 0 and force
   /// along d3L, where the closed form's axes do not).
   struct Integrals {
-    D F, Mz, M3, H;
+    D F;   ///< |force|
+    D Mz;  ///< moment along the force
+    D M3;  ///< twisting moment M . d3
+    D H;   ///< energy (eqn 20)
   };
+  /// The integrals for the unknowns x (see Integrals).
   Integrals integrals(const std::vector<D>& x) const;
   /// The residual from the state at s = L in the global frame (shared by the closed form and the
   /// shooting baseline, so that both solve exactly the same equations).

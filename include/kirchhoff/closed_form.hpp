@@ -1,4 +1,5 @@
 #pragma once
+/// \file
 /// The closed-form static Kirchhoff rod (Shu & Weber, Sec. 2; ../shared/CLOSED_FORM_NOTES.md).
 ///
 /// Scaled units: lengths as given, force and moments divided by EI, b = muJ/EI = 1/(1 + nu).
@@ -33,19 +34,26 @@ struct RodParameters {
   T M3;           ///< M . d3
   T P;            ///< beta'(0)
   T z0;           ///< cos(beta0), in [-1, 1]
-  T alpha0{0};
-  T gamma0{0};
+  T alpha0{0};     ///< alpha(0), radians
+  T gamma0{0};     ///< gamma(0), radians
 };
 
 /// The state of the rod at arc length s, all vectors in XYZ.
 template <class T>
 struct RodState {
-  T s, z, alpha, beta, gamma;
-  /// 1 - z and 1 + z, each to a few ulps relative (sums of non-negative root differences, never
-  /// 1 -+ z by subtraction): what sets the shape where z is near +-1 (the separatrix, z -> 1).
-  T one_minus_z, one_plus_z;
+  T s;      ///< arc length
+  T z;      ///< cos beta = d3 . e_Z
+  T alpha;  ///< Euler angle alpha (z-y-z), radians, continuous in s
+  T beta;   ///< Euler angle beta, in [0, pi]
+  T gamma;  ///< Euler angle gamma, radians, continuous in s
+  /// 1 - z, to a few ulps relative (a sum of non-negative root differences, never 1 - z by
+  /// subtraction): what sets the shape where z is near 1 (the separatrix, z -> 1).
+  T one_minus_z;
+  T one_plus_z;        ///< 1 + z, the same way (what sets the shape near z = -1)
   Vec3<T> kappa;       ///< body components (kappa1, kappa2, kappa3) of eqn 2
-  Vec3<T> d1, d2, d3;  ///< the frame
+  Vec3<T> d1;          ///< the frame: first director
+  Vec3<T> d2;          ///< second director
+  Vec3<T> d3;          ///< tangent, d3 = d1 x d2
   Vec3<T> M;           ///< internal moment, M = kappa1 d1 + kappa2 d2 + b kappa3 d3
   Vec3<T> R;           ///< centreline position, R(0) = 0
 };
@@ -55,16 +63,25 @@ struct RodState {
 /// z3 is infinite when F = 0, so only the finite products F (z3 - .) are kept.
 template <class T>
 struct CubicRoots {
-  T z1, z2;          ///< -1 <= z1 <= z0 <= z2 <= 1
+  T z1;             ///< -1 <= z1 <= z0
+  T z2;              ///< z0 <= z2 <= 1
   T z2_minus_z1;     ///< z2 - z1 >= 0
-  T one_minus_z1, one_plus_z1, one_minus_z2, one_plus_z2;  ///< 1 -+ z1, 1 -+ z2, all >= 0
+  T one_minus_z1;    ///< 1 - z1 >= 0
+  T one_plus_z1;     ///< 1 + z1 >= 0
+  T one_minus_z2;    ///< 1 - z2 >= 0
+  T one_plus_z2;     ///< 1 + z2 >= 0
   T F_z3_minus_z1;   ///< F (z3 - z1) = 2 lambda^2
   T F_z3_minus_z2;   ///< F (z3 - z2) >= 0
   T F_z3_minus_one;  ///< F (z3 - 1) >= 0
   T F_z3_plus_one;   ///< F (z3 + 1)
-  T m, m1;           ///< parameter (z2 - z1)/(z3 - z1) and 1 - m from root differences
+  T m;              ///< parameter m = k^2 = (z2 - z1)/(z3 - z1)
+  T m1;             ///< 1 - m = (z3 - z2)/(z3 - z1), from root differences
 };
 
+/// The rod of given integrals (F, Mz, M3, H through P) and initial angles in closed form (paper
+/// Sec. 2): z(s) = z1 + (z2 - z1) sn^2(lambda s + u0 | m), alpha and gamma through elliptic
+/// integrals of the third kind, the frame, kappa, M and R, each O(1) at any s. Scaled units, XYZ
+/// with Z along the force. Compiled for double, long double, Binary128 and Mpfr.
 template <class T>
 class ClosedFormRod {
  public:
@@ -79,18 +96,18 @@ class ClosedFormRod {
 
   /// alpha(s), gamma(s) by adaptive Gauss-Legendre quadrature of eqns 13, 14 (a cross-check).
   T alpha_by_quadrature(const T& s) const;
-  T gamma_by_quadrature(const T& s) const;
+  T gamma_by_quadrature(const T& s) const;  ///< the same for gamma
   /// R(s) by quadrature of d3 built from the closed-form angles (a cross-check of R).
   Vec3<T> position_by_quadrature(const T& s) const;
 
-  const RodParameters<T>& parameters() const { return p_; }
-  const CubicRoots<T>& roots() const { return roots_; }
+  const RodParameters<T>& parameters() const { return p_; }  ///< as given
+  const CubicRoots<T>& roots() const { return roots_; }        ///< of the cubic in z
   /// H = (P^2 + M3^2/b + (Mz - M3 z0)^2/(1 - z0^2))/2 + F z0 (eqn 20 at s = 0).
   const T& energy() const { return H_; }
   /// lambda = sqrt(F (z3 - z1)/2); the argument of sn is u = lambda s + u0.
   const T& lambda() const { return lambda_; }
-  const T& u0() const { return u0_; }
-  const EllipticModulus<T>& modulus() const { return modulus_; }
+  const T& u0() const { return u0_; }  ///< phase: z(0) = z0 and the sign of beta'(0) = P
+  const EllipticModulus<T>& modulus() const { return modulus_; }  ///< m and 1 - m of sn
   /// True when states take their integrals from theta series (the fast MPFR engine, ThetaIntegrals).
   bool theta_series() const { return theta_.active(); }
   /// True when the rod is straight and unstressed (F = 0, M = 0): z, alpha, gamma constant.

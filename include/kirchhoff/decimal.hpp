@@ -1,4 +1,5 @@
 #pragma once
+/// \file
 /// Conversions between a `Decimal` (a number as written in a problem file) and the scalar types
 /// of scalar.hpp, so that a run at any precision receives and reports every digit.
 ///

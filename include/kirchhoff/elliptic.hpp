@@ -1,4 +1,5 @@
 #pragma once
+/// \file
 /// Jacobi elliptic functions and incomplete elliptic integrals for every scalar of scalar.hpp.
 ///
 /// Conventions (DLMF ch. 19, 22; Boost.Math's sign of n):

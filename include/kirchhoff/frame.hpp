@@ -1,4 +1,5 @@
 #pragma once
+/// \file
 /// Clamp frames (d1, d2): the check of docs/problem-format.md (unit and orthogonal to within 1e-12)
 /// and the nearest orthonormal pair at the working precision of T. A frame written with finitely
 /// many digits is orthonormal only to its last digit; a rod end, a rotation, matches it only once

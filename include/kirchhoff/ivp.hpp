@@ -1,4 +1,5 @@
 #pragma once
+/// \file
 /// The static Kirchhoff rod as an initial-value problem, and a Taylor-series integrator of it for
 /// any scalar type: the independent oracle of the closed form and the shooting integrator at high
 /// precision (integrate_rk8pd in shooting.hpp is the double-precision one).

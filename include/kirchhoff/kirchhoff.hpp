@@ -1,4 +1,5 @@
 #pragma once
+/// \file
 /// The whole public API of kirchhoff for double, long double and MPFR in one include.
 ///
 ///   scalar.hpp         scalar types (Mpfr), ScalarTraits, MpfrPrecisionGuard

@@ -1,4 +1,5 @@
 #pragma once
+/// \file
 /// The example of Shu & Weber, Sec. 4 (Table 1): a human hair, E = 3.89e10 dyn/cm^2, nu = 0.25,
 /// r = 0.005 cm, clamped at the origin with d1 = (0, 0, 1), d2 = (1, 0, 0); at the right end the
 /// force (0, 0, -2) dyn and the moment (0, 0, 5) dyn cm. Lengths in cm.

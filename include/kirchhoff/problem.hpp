@@ -1,4 +1,5 @@
 #pragma once
+/// \file
 /// Boundary-value problems (docs/problem-format.md), typed. Each kind is one type, the one place that
 /// defines its right-end data, where each datum sits in a problem file, its unknowns and sizes;
 /// the models in boundary.hpp give its start, placement and residual.
@@ -30,12 +31,15 @@ namespace kirchhoff {
 
 /// A number as written in the input: decimal text and its double rounding.
 struct Decimal {
-  std::string text;
-  double value = 0;
+  std::string text;  ///< as written (empty when built from a double)
+  double value = 0;  ///< the double nearest to text
   Decimal() = default;
+  /// From a double: its shortest decimal text that reads back exactly.
   Decimal(double v);  // NOLINT: implicit from double is the common case in code and tests
+  /// Text and its double rounding, as the reader makes them.
   Decimal(std::string t, double v) : text(std::move(t)), value(v) {}
 };
+/// A vector as written in the input.
 using Decimal3 = std::array<Decimal, 3>;
 
 /// The vector type of the number type N: Decimal3 for Decimal, else Vec3<N>.
@@ -45,28 +49,35 @@ using Vector3 = std::conditional_t<std::is_same_v<N, Decimal>, Decimal3, Vec3<N>
 /// The rod posed in code: length, b = 1/(1 + nu) and EI in the units of the loads (1: scaled).
 template <class N>
 struct Rod {
-  N length{};
-  N twist_ratio{};
-  N bending_stiffness{1};
+  N length{};              ///< L > 0
+  N twist_ratio{};         ///< b = 1/(1 + nu) > 0
+  N bending_stiffness{1};  ///< EI > 0 (1: scaled units, loads already divided by EI)
 };
 
 /// The rod as written in a file: either physical (young_modulus E, poisson_ratio nu, radius r of a
 /// circular section: EI = E pi r^4 / 4, b = 1/(1 + nu)) or already scaled (twist_ratio b, EI = 1).
 template <>
 struct Rod<Decimal> {
-  Decimal length;
-  std::optional<Decimal> twist_ratio;
-  std::optional<Decimal> young_modulus, poisson_ratio, radius;
+  Decimal length;                       ///< L, in the units of the problem
+  std::optional<Decimal> twist_ratio;   ///< b, for a scaled rod
+  std::optional<Decimal> young_modulus; ///< E, for a physical rod
+  std::optional<Decimal> poisson_ratio; ///< nu, for a physical rod
+  std::optional<Decimal> radius;        ///< r of the circular section, for a physical rod
+  /// True when given by its material (E, nu, r), false when scaled (b).
   bool physical() const { return !twist_ratio.has_value(); }
 };
+/// The rod as written in a file.
 using RodSpec = Rod<Decimal>;
 
 /// A clamped end: position and the frame's first two directors (d3 = d1 x d2).
 template <class N>
 struct Clamp {
-  Vector3<N> position{}, d1{}, d2{};
+  Vector3<N> position{};  ///< of the clamped end
+  Vector3<N> d1{};        ///< first director, unit
+  Vector3<N> d2{};        ///< second director, unit and orthogonal to d1 (to 1e-12)
 };
 
+/// The four kinds of boundary-value problem, in the order of RightEnd's alternatives.
 enum class ProblemKind { ClampedLoaded, ClampedPosition, ClampedPinned, ClampedClamped };
 
 /// What an unknown measures (scaled units): a curvature or moment (1/length), a force
@@ -79,39 +90,45 @@ enum class UnknownDimension { Curvature, Force, Angle };
 /// clamped-loaded (paper Sec. 3.1): the force and moment applied at the right end.
 template <class N>
 struct LoadedEnd {
-  static constexpr ProblemKind kind = ProblemKind::ClampedLoaded;
-  static constexpr const char* name = "clamped-loaded";
-  static constexpr int num_unknowns = 2, num_residuals = 3;
+  static constexpr ProblemKind kind = ProblemKind::ClampedLoaded;  ///< the kind's enumerator
+  static constexpr const char* name = "clamped-loaded";  ///< its \"kind\" in a problem file
+  static constexpr int num_unknowns = 2;   ///< size of the solver's vector
+  static constexpr int num_residuals = 3;  ///< size of the residual
   /// M3, P; `degenerate` (d3 at the clamp along the force): the initial curvatures kappa1, kappa2.
   static const std::vector<std::string>& unknown_names(bool degenerate = false) {
     static const std::vector<std::string> regular{"M3", "P"}, curvatures{"kappa1", "kappa2"};
     return degenerate ? curvatures : regular;
   }
   static constexpr std::array<UnknownDimension, 2> unknown_dimensions{UnknownDimension::Curvature,
-                                                                     UnknownDimension::Curvature};
-  static constexpr std::array<const char*, 2> fields{"right.force", "right.moment"};
-  Vector3<N> force{}, moment{};
+                                                                     UnknownDimension::Curvature};  ///< of each unknown
+  static constexpr std::array<const char*, 2> fields{"right.force", "right.moment"};  ///< file path of each member of tie()
+  Vector3<N> force{};   ///< applied at the right end, global frame
+  Vector3<N> moment{};  ///< applied at the right end, global frame
+  /// The right-end data, as references in the order of `fields`.
   auto tie() { return std::tie(force, moment); }
-  auto tie() const { return std::tie(force, moment); }
+  auto tie() const { return std::tie(force, moment); }  ///< the same, const
 };
 
 /// clamped-position (paper Sec. 3.2): the right end's position and the tension F = |force|.
 template <class N>
 struct PositionEnd {
-  static constexpr ProblemKind kind = ProblemKind::ClampedPosition;
-  static constexpr const char* name = "clamped-position";
-  static constexpr int num_unknowns = 4, num_residuals = 3;
+  static constexpr ProblemKind kind = ProblemKind::ClampedPosition;  ///< the kind's enumerator
+  static constexpr const char* name = "clamped-position";  ///< its \"kind\" in a problem file
+  static constexpr int num_unknowns = 4;   ///< size of the solver's vector
+  static constexpr int num_residuals = 3;  ///< size of the residual
+  /// The unknowns, in the order of the solver's vector.
   static const std::vector<std::string>& unknown_names(bool = false) {
     static const std::vector<std::string> names{"Mz", "M3", "beta0", "P"};
     return names;
   }
   static constexpr std::array<UnknownDimension, 4> unknown_dimensions{
-      UnknownDimension::Curvature, UnknownDimension::Curvature, UnknownDimension::Angle, UnknownDimension::Curvature};
-  static constexpr std::array<const char*, 2> fields{"right.position", "tension"};
-  Vector3<N> position{};
-  N tension{};
+      UnknownDimension::Curvature, UnknownDimension::Curvature, UnknownDimension::Angle, UnknownDimension::Curvature};  ///< of each unknown
+  static constexpr std::array<const char*, 2> fields{"right.position", "tension"};  ///< file path of each member of tie()
+  Vector3<N> position{};  ///< of the right end
+  N tension{};            ///< F = |force| >= 0
+  /// The right-end data, as references in the order of `fields`.
   auto tie() { return std::tie(position, tension); }
-  auto tie() const { return std::tie(position, tension); }
+  auto tie() const { return std::tie(position, tension); }  ///< the same, const
 };
 
 /// Force, force, force, moment, moment, moment.
@@ -128,34 +145,43 @@ inline const std::vector<std::string>& left_load_names() {
 /// clamped-pinned: the right end's position; the moment vanishes there.
 template <class N>
 struct PinnedEnd {
-  static constexpr ProblemKind kind = ProblemKind::ClampedPinned;
-  static constexpr const char* name = "clamped-pinned";
-  static constexpr int num_unknowns = 6, num_residuals = 6;
+  static constexpr ProblemKind kind = ProblemKind::ClampedPinned;  ///< the kind's enumerator
+  static constexpr const char* name = "clamped-pinned";  ///< its \"kind\" in a problem file
+  static constexpr int num_unknowns = 6;   ///< size of the solver's vector
+  static constexpr int num_residuals = 6;  ///< size of the residual
+  /// The unknowns, in the order of the solver's vector.
   static const std::vector<std::string>& unknown_names(bool = false) { return left_load_names(); }
-  static constexpr std::array<UnknownDimension, 6> unknown_dimensions = kLeftLoadDimensions;
-  static constexpr std::array<const char*, 1> fields{"right.position"};
-  Vector3<N> position{};
+  static constexpr std::array<UnknownDimension, 6> unknown_dimensions = kLeftLoadDimensions;  ///< of each unknown
+  static constexpr std::array<const char*, 1> fields{"right.position"};  ///< file path of each member of tie()
+  Vector3<N> position{};  ///< of the right end
+  /// The right-end data, as references in the order of `fields`.
   auto tie() { return std::tie(position); }
-  auto tie() const { return std::tie(position); }
+  auto tie() const { return std::tie(position); }  ///< the same, const
 };
 
 /// clamped-clamped: the right end's position and frame.
 template <class N>
 struct ClampedEnd {
-  static constexpr ProblemKind kind = ProblemKind::ClampedClamped;
-  static constexpr const char* name = "clamped-clamped";
-  static constexpr int num_unknowns = 6, num_residuals = 9;
+  static constexpr ProblemKind kind = ProblemKind::ClampedClamped;  ///< the kind's enumerator
+  static constexpr const char* name = "clamped-clamped";  ///< its \"kind\" in a problem file
+  static constexpr int num_unknowns = 6;   ///< size of the solver's vector
+  static constexpr int num_residuals = 9;  ///< size of the residual
+  /// The unknowns, in the order of the solver's vector.
   static const std::vector<std::string>& unknown_names(bool = false) { return left_load_names(); }
-  static constexpr std::array<UnknownDimension, 6> unknown_dimensions = kLeftLoadDimensions;
-  static constexpr std::array<const char*, 3> fields{"right.position", "right.d1", "right.d2"};
-  Vector3<N> position{}, d1{}, d2{};
+  static constexpr std::array<UnknownDimension, 6> unknown_dimensions = kLeftLoadDimensions;  ///< of each unknown
+  static constexpr std::array<const char*, 3> fields{"right.position", "right.d1", "right.d2"};  ///< file path of each member of tie()
+  Vector3<N> position{};  ///< of the right end
+  Vector3<N> d1{};        ///< the right end's first director
+  Vector3<N> d2{};        ///< the right end's second director
+  /// The right-end data, as references in the order of `fields`.
   auto tie() { return std::tie(position, d1, d2); }
-  auto tie() const { return std::tie(position, d1, d2); }
+  auto tie() const { return std::tie(position, d1, d2); }  ///< the same, const
 };
 
 /// The right end of a problem; the alternative's index is its ProblemKind.
 template <class N>
 using RightEnd = std::variant<LoadedEnd<N>, PositionEnd<N>, PinnedEnd<N>, ClampedEnd<N>>;
+/// The number of kinds.
 inline constexpr std::size_t kNumProblemKinds = std::variant_size_v<RightEnd<double>>;
 /// The most residuals of any kind.
 inline constexpr int kMaxResiduals = 9;
@@ -185,33 +211,40 @@ std::array<ProblemKind, kNumProblemKinds> all_problem_kinds();
 /// A boundary-value problem. `start`: named unknowns (any subset; the others take the default).
 template <class N>
 struct Problem {
-  Rod<N> rod;
-  Clamp<N> left;
-  RightEnd<N> right;
-  std::map<std::string, N> start;
+  Rod<N> rod;                      ///< the rod
+  Clamp<N> left;                   ///< the clamp at s = 0
+  RightEnd<N> right;               ///< the right end; its type is the kind
+  std::map<std::string, N> start;  ///< unknown name -> start value
+  /// The kind of `right`.
   ProblemKind kind() const { return static_cast<ProblemKind>(right.index()); }
 };
 
 /// The "solver" of a problem file: the pipeline's options and the working precision.
 struct SolverSpec {
-  SolveOptions options;
+  SolveOptions options;     ///< the pipeline
   int precision_bits = 53;  ///< 53 double, 64 long double, 113 binary128, else MPFR
 };
 
 /// A problem as read from a file, with its solver settings.
 struct ProblemSpec : Problem<Decimal> {
-  SolverSpec solver;
+  SolverSpec solver;  ///< the file's "solver" object
 };
 
 /// A closed-form evaluation ("kind": "closed-form"): scaled integrals and initial angles.
 struct ClosedFormSpec {
-  RodSpec rod;
-  Decimal F, Mz, M3, P;
-  Decimal z0, alpha0, gamma0;
-  std::vector<Decimal> s;
-  int precision_bits = 53;
+  RodSpec rod;                ///< the rod (its b)
+  Decimal F;                  ///< |force|, scaled
+  Decimal Mz;                 ///< moment along the force, scaled
+  Decimal M3;                 ///< twisting moment, scaled
+  Decimal P;                  ///< beta'(0)
+  Decimal z0;                 ///< cos beta(0)
+  Decimal alpha0;             ///< alpha(0), radians
+  Decimal gamma0;             ///< gamma(0), radians
+  std::vector<Decimal> s;     ///< arc lengths to evaluate at
+  int precision_bits = 53;    ///< as in SolverSpec
 };
 
+/// The kind's name in a problem file ("clamped-loaded", ...).
 std::string to_string(ProblemKind kind);
 
 /// The unknowns of a kind, in the order of the solver's vector. `degenerate`: the clamped-loaded

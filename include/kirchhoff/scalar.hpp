@@ -1,4 +1,5 @@
 #pragma once
+/// \file
 /// Scalar types the library runs in, and the traits its algorithms take tolerances from.
 ///
 /// Every algorithm is a template on the scalar T and works for
@@ -37,16 +38,20 @@ namespace kirchhoff {
 /// expression templates (so `auto` is safe). See detail/mpfr_backend.hpp for the rules.
 using Mpfr = boost::multiprecision::number<detail::MpfrBackend, boost::multiprecision::et_off>;
 
+/// A 3-vector of T (positions, directors, forces, moments).
 template <class T>
 using Vec3 = Eigen::Matrix<T, 3, 1>;
+/// A 3x3 matrix of T.
 template <class T>
 using Mat3 = Eigen::Matrix<T, 3, 3>;
 
+/// True for ceres::Jet<T, N> (usable where the including file has <ceres/jet.h>).
 template <class T>
 struct IsJet : std::false_type {};
 template <class T, int N>
 struct IsJet<ceres::Jet<T, N>> : std::true_type {};
 
+/// \cond KIRCHHOFF_JET_GLUE
 /// ceres::Jet mixes only with its own scalar (double); generic code writes integer literals
 /// (`2 * x`, `1 - z`, `x > 0`), so these forward int operands as double. Declared here, before
 /// any template of the library, so that unqualified operator lookup inside namespace kirchhoff
@@ -81,13 +86,17 @@ KIRCHHOFF_JET_INT_COMPARISON(==)
 KIRCHHOFF_JET_INT_COMPARISON(!=)
 #undef KIRCHHOFF_JET_INT_ARITHMETIC
 #undef KIRCHHOFF_JET_INT_COMPARISON
+/// \endcond
 
 /// Traits of a scalar type: machine epsilon at the current precision, pi, and the conversion
 /// of the leading (value) part to double. For ceres::Jet the value part is `.a`.
 template <class T>
 struct ScalarTraits {
+  /// Machine epsilon, 2^(1 - bits()).
   static T epsilon() { return std::numeric_limits<T>::epsilon(); }
+  /// pi, correctly rounded.
   static T pi() { return boost::math::constants::pi<T>(); }
+  /// x rounded to double.
   static double to_double(const T& x) { return static_cast<double>(x); }
   /// Significand bits at the current precision.
   static int bits() { return std::numeric_limits<T>::digits; }
@@ -104,18 +113,20 @@ struct ScalarTraits<Mpfr> {
     mpfr_const_pi(r.backend().data(), MPFR_RNDN);
     return r;
   }
+  /// x rounded to nearest double.
   static double to_double(const Mpfr& x) { return mpfr_get_d(x.backend().data(), MPFR_RNDN); }
   /// The working precision, exactly as set by MpfrPrecisionGuard.
   static int bits() { return mpfr_working_bits(); }
 };
 
+/// ceres::Jet<double, N>: double's, with zero derivative parts.
 template <int N>
 struct ScalarTraits<ceres::Jet<double, N>> {
-  using Jet = ceres::Jet<double, N>;
-  static Jet epsilon() { return Jet(std::numeric_limits<double>::epsilon()); }
-  static Jet pi() { return Jet(boost::math::constants::pi<double>()); }
-  static double to_double(const Jet& x) { return x.a; }
-  static int bits() { return 53; }
+  using Jet = ceres::Jet<double, N>;  ///< the scalar
+  static Jet epsilon() { return Jet(std::numeric_limits<double>::epsilon()); }  ///< double's
+  static Jet pi() { return Jet(boost::math::constants::pi<double>()); }         ///< double's
+  static double to_double(const Jet& x) { return x.a; }                         ///< the value part
+  static int bits() { return 53; }                                              ///< double's
 };
 
 /// Value part as double: the number itself for plain types, `.a` for a Jet.
@@ -175,6 +186,7 @@ std::pair<T, T> sincos(const T& x) {
 /// Create and destroy it in the same thread (a local variable).
 class MpfrPrecisionGuard {
  public:
+  /// Sets the calling thread's precision to `bits` (see the class).
   explicit MpfrPrecisionGuard(int bits) : saved_bits_(detail::mpfr_thread_precision()) {
     if (bits < MPFR_PREC_MIN || static_cast<long long>(bits) > static_cast<long long>(MPFR_PREC_MAX))
       throw std::invalid_argument("MpfrPrecisionGuard: precision " + std::to_string(bits) + " bits is out of range");

@@ -1,4 +1,5 @@
 #pragma once
+/// \file
 /// The shooting baseline's integrator: the Kirchhoff initial-value problem (ivp.hpp) in double
 /// precision with GSL's embedded Runge-Kutta Prince-Dormand (8, 9) stepper, gsl_odeiv2_step_rk8pd.
 

@@ -1,4 +1,5 @@
 #pragma once
+/// \file
 /// The solve pipeline (paper Sec. 3, 4): stages chosen per problem, run in order on the unknowns
 ///   simplex  Nelder-Mead on the paper's cost |r|^2/2 (GSL nmsimplex2 in double, the generic
 ///            NelderMead below at any other precision);
@@ -23,30 +24,34 @@
 
 namespace kirchhoff {
 
+/// The verdict of a solve.
 enum class SolveStatus {
   Converged,     ///< residual_norm <= tolerance
   NotConverged,  ///< the stages ran, the residual stayed above the tolerance
   Failed,        ///< the residual cannot be evaluated at the result (bad start, divergence, degenerate geometry)
 };
+/// "converged", "not-converged", "failed".
 std::string to_string(SolveStatus status);
 
 /// One stage of a solve.
 struct StageSummary {
-  Stage stage = Stage::Simplex;
+  Stage stage = Stage::Simplex;  ///< which stage
   int evaluations = 0;       ///< residual (or cost) evaluations; a Ceres Jacobian counts as one
   double initial_cost = 0;   ///< |r|^2/2 when the stage started
   double final_cost = 0;     ///< |r|^2/2 when it stopped
   double seconds = 0;        ///< wall time
-  Termination termination = Termination::NotEvaluable;
+  Termination termination = Termination::NotEvaluable;  ///< why it stopped
   /// |J^T r| where the stage stopped, where it knows it (ceres, polish); NaN otherwise.
   double gradient_norm = std::numeric_limits<double>::quiet_NaN();
   std::string message;       ///< the minimiser's own words
 };
 
+/// The report of a solve (Ceres style): the verdict, the result and its residual, every stage.
+/// Numbers in T are at the working precision of the solve; costs are |r|^2/2 in scaled units.
 template <class T>
 struct SolveSummary {
-  SolveStatus status = SolveStatus::Failed;
-  ProblemKind kind = ProblemKind::ClampedLoaded;
+  SolveStatus status = SolveStatus::Failed;        ///< Converged exactly when residual_norm <= tolerance
+  ProblemKind kind = ProblemKind::ClampedLoaded;   ///< of the problem solved
   int precision_bits = 53;                 ///< significand bits of T
   std::vector<std::string> unknown_names;  ///< in the order of `unknowns`
   std::vector<T> start;                    ///< where the first stage started
@@ -56,7 +61,7 @@ struct SolveSummary {
   T cost{0};                               ///< |r|^2/2 at the result
   T residual_norm{0};                      ///< |r| at the result
   double tolerance = 0;                    ///< the target for residual_norm
-  std::vector<StageSummary> stages;
+  std::vector<StageSummary> stages;        ///< in the order they ran
   double seconds = 0;                      ///< all stages
   Termination termination = Termination::NotEvaluable;  ///< Converged exactly when status is
   /// |J^T r| at the result, computed when it did not converge (or with compute_rank); NaN otherwise.
@@ -65,6 +70,7 @@ struct SolveSummary {
   int family_dimension = 0;                ///< unknowns - rank: dimension of the solutions through it
   std::string message;                     ///< why the status is what it is
 
+  /// True when the result meets the tolerance (status Converged).
   bool IsSolutionUsable() const { return status == SolveStatus::Converged; }
   /// One line: status, cost from start to end, residual norm, evaluations, time.
   std::string BriefReport() const;
@@ -76,6 +82,7 @@ struct SolveSummary {
 /// NotConverged, one that cannot evaluate the problem at all returns Failed.
 template <class T>
 SolveSummary<T> solve(const ProblemSpec& spec, const SolveOptions& options);
+/// The same with the file's own solver options (spec.solver.options).
 template <class T>
 SolveSummary<T> solve(const ProblemSpec& spec) {
   return solve<T>(spec, spec.solver.options);

@@ -1,0 +1,45 @@
+# One way of using kirchhoff, run by ctest (tests/CMakeLists.txt) as `cmake -D... -P consumer.cmake`:
+#   MODE=install       a fresh install of the build tree BINARY_DIR into PREFIX (the fixture);
+#   MODE=cmake         examples/consumer against PREFIX with find_package(kirchhoff 0.1);
+#   MODE=pkgconfig     examples/consumer/main.cpp by plain CXX -std=c++20 -pedantic and
+#                      `pkg-config --cflags --libs kirchhoff` from PREFIX;
+#   MODE=subdirectory  examples/consumer with add_subdirectory(SOURCE_DIR).
+# Each builds in a fresh WORK_DIR, runs the consumer (it exits 0 when its solves converge) and
+# fails on any error. Also given: CXX, BUILD_TYPE, LAUNCHER (compiler launcher, may be empty).
+cmake_minimum_required(VERSION 3.25)
+
+function(run)
+  execute_process(COMMAND ${ARGN} COMMAND_ERROR_IS_FATAL ANY)
+endfunction()
+
+set(consumer_source ${SOURCE_DIR}/examples/consumer)
+if(MODE STREQUAL "install")
+  file(REMOVE_RECURSE ${PREFIX})
+  run(${CMAKE_COMMAND} --install ${BINARY_DIR} --prefix ${PREFIX})
+  return()
+endif()
+
+file(REMOVE_RECURSE ${WORK_DIR})
+file(MAKE_DIRECTORY ${WORK_DIR})
+set(configure ${CMAKE_COMMAND} -S ${consumer_source} -B ${WORK_DIR} -DCMAKE_BUILD_TYPE=${BUILD_TYPE}
+              -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_CXX_COMPILER_LAUNCHER=${LAUNCHER})
+if(MODE STREQUAL "cmake")
+  run(${configure} -DCMAKE_PREFIX_PATH=${PREFIX})
+  run(${CMAKE_COMMAND} --build ${WORK_DIR})
+elseif(MODE STREQUAL "subdirectory")
+  run(${configure} -DKIRCHHOFF_SOURCE_DIR=${SOURCE_DIR})
+  run(${CMAKE_COMMAND} --build ${WORK_DIR} --parallel 2)
+elseif(MODE STREQUAL "pkgconfig")
+  find_program(PKG_CONFIG pkg-config REQUIRED)
+  set(ENV{PKG_CONFIG_PATH} ${PREFIX}/${LIBDIR}/pkgconfig)
+  foreach(what cflags libs)
+    execute_process(COMMAND ${PKG_CONFIG} --${what} kirchhoff OUTPUT_VARIABLE ${what}
+                    OUTPUT_STRIP_TRAILING_WHITESPACE COMMAND_ERROR_IS_FATAL ANY)
+    separate_arguments(${what} UNIX_COMMAND "${${what}}")
+  endforeach()
+  run(${CXX} -std=c++20 -pedantic -Wall -Wextra -Werror -O2 ${cflags} ${consumer_source}/main.cpp
+      -o ${WORK_DIR}/consumer ${libs} -Wl,-rpath,${PREFIX}/${LIBDIR})
+else()
+  message(FATAL_ERROR "MODE must be install, cmake, pkgconfig or subdirectory, not '${MODE}'")
+endif()
+run(${WORK_DIR}/consumer)
