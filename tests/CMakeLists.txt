@@ -60,6 +60,9 @@ endforeach()
 set_tests_properties(package_install PROPERTIES LABELS package FIXTURES_SETUP kirchhoff_package)
 set_tests_properties(package_cmake package_pkgconfig PROPERTIES LABELS package FIXTURES_REQUIRED kirchhoff_package)
 set_tests_properties(package_subdirectory PROPERTIES LABELS "package;slow" TIMEOUT 1200)
+add_test(NAME readme_example COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                                     -P ${CMAKE_CURRENT_SOURCE_DIR}/package/readme_example.cmake)
+set_tests_properties(readme_example PROPERTIES LABELS "package;unit")
 
 # The generator of tests/data/reference_states.txt (run by hand; see its header).
 add_executable(make_reference_states EXCLUDE_FROM_ALL data/make_reference_states.cpp)
