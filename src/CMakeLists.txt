@@ -65,5 +65,8 @@ if(KIRCHHOFF_BUILD_CLI)
   pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
   target_link_libraries(kirchhoff_cli PRIVATE kirchhoff_io kirchhoff_bench_cases kirchhoff::binary128 CLI11::CLI11 PkgConfig::PLPLOT)
   target_compile_options(kirchhoff_cli PRIVATE ${KIRCHHOFF_WARNINGS})
+  # The installed program finds the installed library from its own directory, in any prefix.
+  file(RELATIVE_PATH bin_to_lib /${CMAKE_INSTALL_BINDIR} /${CMAKE_INSTALL_LIBDIR})
+  set_target_properties(kirchhoff_cli PROPERTIES INSTALL_RPATH "$ORIGIN/${bin_to_lib}")
   install(TARGETS kirchhoff_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

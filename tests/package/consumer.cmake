@@ -1,5 +1,6 @@
 # One way of using kirchhoff, run by ctest (tests/CMakeLists.txt) as `cmake -D... -P consumer.cmake`:
-#   MODE=install       a fresh install of the build tree BINARY_DIR into PREFIX (the fixture);
+#   MODE=install       a fresh install of the build tree BINARY_DIR into PREFIX (the fixture),
+#                      its exported targets checked for paths of this machine;
 #   MODE=cmake         examples/consumer against PREFIX with find_package(kirchhoff 0.1);
 #   MODE=pkgconfig     examples/consumer/main.cpp by plain CXX -std=c++20 -pedantic and
 #                      `pkg-config --cflags --libs kirchhoff` from PREFIX;
@@ -16,6 +17,20 @@ set(consumer_source ${SOURCE_DIR}/examples/consumer)
 if(MODE STREQUAL "install")
   file(REMOVE_RECURSE ${PREFIX})
   run(${CMAKE_COMMAND} --install ${BINARY_DIR} --prefix ${PREFIX})
+  # The exported targets name their dependencies as targets, never by a path of this machine.
+  file(GLOB targets ${PREFIX}/${LIBDIR}/cmake/kirchhoff/kirchhoffTargets*.cmake)
+  foreach(file ${targets})
+    file(STRINGS ${file} usage REGEX "INTERFACE_(LINK_LIBRARIES|INCLUDE_DIRECTORIES|COMPILE_OPTIONS)")
+    foreach(line ${usage})
+      string(REPLACE "\${_IMPORT_PREFIX}/" "" line "${line}")
+      if(line MATCHES "/")
+        message(FATAL_ERROR "${file} names a path: ${line}")
+      endif()
+    endforeach()
+  endforeach()
+  if(EXISTS ${PREFIX}/bin/kirchhoff)  # the installed program finds the installed library
+    run(${PREFIX}/bin/kirchhoff --help OUTPUT_QUIET)
+  endif()
   return()
 endif()
 
