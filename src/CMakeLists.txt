@@ -63,7 +63,9 @@ if(KIRCHHOFF_BUILD_CLI)
                         RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
-  target_link_libraries(kirchhoff_cli PRIVATE kirchhoff_io kirchhoff_bench_cases kirchhoff::binary128 CLI11::CLI11 PkgConfig::PLPLOT)
+  # Ceres::ceres: main() quiets Ceres's glog logging.
+  target_link_libraries(kirchhoff_cli PRIVATE kirchhoff_io kirchhoff_bench_cases kirchhoff::binary128 Ceres::ceres
+                        CLI11::CLI11 PkgConfig::PLPLOT)
   target_compile_options(kirchhoff_cli PRIVATE ${KIRCHHOFF_WARNINGS})
   # The installed program finds the installed library from its own directory, in any prefix.
   file(RELATIVE_PATH bin_to_lib /${CMAKE_INSTALL_BINDIR} /${CMAKE_INSTALL_LIBDIR})
