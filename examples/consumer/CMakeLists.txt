@@ -16,4 +16,6 @@ endif()
 
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE kirchhoff::kirchhoff)
-target_compile_options(consumer PRIVATE -Wall -Wextra -Wpedantic -Werror)
+# -Wno-restrict: GCC 12 warns falsely inside std::string at -O3 where Boost.Multiprecision's str()
+# is inlined (to_decimal_string of an Mpfr); the library's own build turns it off too.
+target_compile_options(consumer PRIVATE -Wall -Wextra -Wpedantic -Werror -Wno-restrict)

@@ -2,8 +2,10 @@
 #   MODE=install       a fresh install of the build tree BINARY_DIR into PREFIX (the fixture),
 #                      its exported targets checked for paths of this machine;
 #   MODE=cmake         examples/consumer against PREFIX with find_package(kirchhoff 0.1);
-#   MODE=pkgconfig     examples/consumer/main.cpp by plain CXX -std=c++20 -pedantic and
-#                      `pkg-config --cflags --libs kirchhoff` from PREFIX;
+#   MODE=pkgconfig     examples/consumer/main.cpp by plain CXX -std=c++20 -pedantic (the warnings
+#                      of examples/consumer/CMakeLists.txt) and
+#                      `pkg-config --cflags --libs kirchhoff` from PREFIX, after checking that
+#                      the headers it includes are none of Ceres, GSL or quadmath;
 #   MODE=subdirectory  examples/consumer with add_subdirectory(SOURCE_DIR).
 # Each builds in a fresh WORK_DIR, runs the consumer (it exits 0 when its solves converge) and
 # fails on any error. Also given: CXX, BUILD_TYPE, LAUNCHER (compiler launcher, may be empty).
@@ -52,7 +54,13 @@ elseif(MODE STREQUAL "pkgconfig")
                     OUTPUT_STRIP_TRAILING_WHITESPACE COMMAND_ERROR_IS_FATAL ANY)
     separate_arguments(${what} UNIX_COMMAND "${${what}}")
   endforeach()
-  run(${CXX} -std=c++20 -pedantic -Wall -Wextra -Werror -O2 ${cflags} ${consumer_source}/main.cpp
+  # The public headers pull in neither Ceres, GSL nor quadmath.
+  execute_process(COMMAND ${CXX} -std=c++20 ${cflags} -M ${consumer_source}/main.cpp
+                  OUTPUT_VARIABLE headers COMMAND_ERROR_IS_FATAL ANY)
+  if(headers MATCHES "[^ ]*(/ceres/|/gsl/|quadmath|float128)[^ ]*")
+    message(FATAL_ERROR "<kirchhoff/kirchhoff.hpp> includes ${CMAKE_MATCH_0}")
+  endif()
+  run(${CXX} -std=c++20 -pedantic -Wall -Wextra -Werror -Wno-restrict -O3 ${cflags} ${consumer_source}/main.cpp
       -o ${WORK_DIR}/consumer ${libs} -Wl,-rpath,${PREFIX}/${LIBDIR})
 else()
   message(FATAL_ERROR "MODE must be install, cmake, pkgconfig or subdirectory, not '${MODE}'")
