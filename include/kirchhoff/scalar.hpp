@@ -94,7 +94,7 @@ template <class T>
 struct ScalarTraits {
   /// Machine epsilon, 2^(1 - bits()).
   static T epsilon() { return std::numeric_limits<T>::epsilon(); }
-  /// pi, correctly rounded.
+  /// pi at the precision of T.
   static T pi() { return boost::math::constants::pi<T>(); }
   /// x rounded to double.
   static double to_double(const T& x) { return static_cast<double>(x); }
