@@ -2,6 +2,7 @@
 /// A working precision chosen at run time, mapped to the scalar type that computes at it
 /// (internal: the commands and the study drivers).
 
+#include "kirchhoff/binary128.hpp"
 #include "kirchhoff/scalar.hpp"
 
 namespace kirchhoff {

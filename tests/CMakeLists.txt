@@ -2,16 +2,15 @@ find_package(GTest REQUIRED)
 find_package(Threads REQUIRED)
 include(GoogleTest)
 
-# Test oracle: Arb (rigorous balls) for elliptic integrals and functions.
-find_library(ARB_LIBRARY NAMES flint-arb arb REQUIRED)
-find_library(FLINT_LIBRARY flint REQUIRED)
-
 add_library(kirchhoff_test_support STATIC
   support/test_support.cpp
   support/arb_oracle.cpp
 )
-target_include_directories(kirchhoff_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} /usr/include/flint)
-target_link_libraries(kirchhoff_test_support PUBLIC kirchhoff::kirchhoff GTest::gtest ${ARB_LIBRARY} ${FLINT_LIBRARY})
+target_include_directories(kirchhoff_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The tests run every scalar (Binary128, ceres::Jet), compare with GSL, and take Arb (rigorous
+# balls) as the oracle of elliptic integrals and functions.
+target_link_libraries(kirchhoff_test_support PUBLIC kirchhoff::binary128 Ceres::ceres GSL::gsl GTest::gtest
+                      kirchhoff::arb kirchhoff::flint)
 target_compile_options(kirchhoff_test_support PRIVATE ${KIRCHHOFF_WARNINGS})
 
 # kirchhoff_add_test(NAME LABEL label SOURCES a.cpp ...): one GoogleTest binary, its tests
@@ -56,10 +55,24 @@ if(TARGET kirchhoff_ensembles)
   add_dependencies(test_ensembles kirchhoff_cli)
 endif()
 
-# The exported package: install to a private prefix, build examples/consumer against it, run it.
-add_test(NAME package_consumer
-  COMMAND sh -c "${CMAKE_COMMAND} --install '${PROJECT_BINARY_DIR}' --prefix '${PROJECT_BINARY_DIR}/consumer-prefix' > /dev/null && ${CMAKE_COMMAND} -S '${PROJECT_SOURCE_DIR}/examples/consumer' -B '${PROJECT_BINARY_DIR}/consumer-build' -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH='${PROJECT_BINARY_DIR}/consumer-prefix' > /dev/null && ${CMAKE_COMMAND} --build '${PROJECT_BINARY_DIR}/consumer-build' > /dev/null && '${PROJECT_BINARY_DIR}/consumer-build/consumer'")
-set_tests_properties(package_consumer PROPERTIES LABELS slow TIMEOUT 600)
+# The package as users take it (tests/package/consumer.cmake, examples/consumer): a fresh install
+# into a prefix inside the build tree, then the consumer against it by find_package and by
+# pkg-config with plain -std=c++20, and against the source tree by add_subdirectory (which
+# compiles the library again, with the build's compiler launcher).
+set(package_prefix ${PROJECT_BINARY_DIR}/package-prefix)
+foreach(mode install cmake pkgconfig subdirectory)
+  add_test(NAME package_${mode}
+    COMMAND ${CMAKE_COMMAND} -DMODE=${mode} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
+            -DPREFIX=${package_prefix} -DLIBDIR=${CMAKE_INSTALL_LIBDIR} -DWORK_DIR=${PROJECT_BINARY_DIR}/consumer-${mode}
+            -DCXX=${CMAKE_CXX_COMPILER} -DBUILD_TYPE=$<CONFIG> "-DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/package/consumer.cmake)
+endforeach()
+set_tests_properties(package_install PROPERTIES LABELS package FIXTURES_SETUP kirchhoff_package)
+set_tests_properties(package_cmake package_pkgconfig PROPERTIES LABELS package FIXTURES_REQUIRED kirchhoff_package)
+set_tests_properties(package_subdirectory PROPERTIES LABELS "package;slow" TIMEOUT 1200)
+add_test(NAME readme_example COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                                     -P ${CMAKE_CURRENT_SOURCE_DIR}/package/readme_example.cmake)
+set_tests_properties(readme_example PROPERTIES LABELS "package;unit")
 
 # The generator of tests/data/reference_states.txt (run by hand; see its header).
 add_executable(make_reference_states EXCLUDE_FROM_ALL data/make_reference_states.cpp)

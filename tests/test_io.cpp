@@ -16,6 +16,7 @@
 #include "io/problem_io.hpp"
 #include "io/result_json.hpp"
 #include "io/solve_json.hpp"
+#include "kirchhoff/binary128.hpp"
 #include "kirchhoff/decimal.hpp"
 
 namespace kirchhoff {
@@ -95,7 +96,8 @@ TEST(ProblemIo, ParsesThePaperProblemKeepingNumberTexts) {
   ASSERT_EQ(problem.kind(), ProblemKind::ClampedLoaded);
   EXPECT_EQ(std::get<LoadedEnd<Decimal>>(problem.right).force[2].value, -2.0);
   EXPECT_EQ(problem.start.at("P").text, "-2.0");
-  EXPECT_EQ(problem.solver.options.stages, (std::vector<Stage>{Stage::Simplex, Stage::Ceres}));  // default
+  EXPECT_EQ(problem.solver.options.stages,
+            (std::vector<Stage>{Stage::Simplex, Stage::Ceres, Stage::Continuation}));  // default
   EXPECT_EQ(problem.solver.precision_bits, 53);
 
   const ProblemSpec full = io::parse_problem_text(kPaperProblem.dump());

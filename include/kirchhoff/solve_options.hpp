@@ -1,4 +1,5 @@
 #pragma once
+/// \file
 /// Options of the solve pipeline (solver.hpp): the stages as a typed list, every constant of each
 /// stage with its default, and the termination reasons a stage or a solve reports. Plain data,
 /// validated up front (SolveOptions::validate, Ceres style: a message naming "solver.<field>").
@@ -20,6 +21,7 @@ enum class Stage {
   /// double, secant predictor and Levenberg-Marquardt corrector with step control.
   Continuation,
 };
+/// "simplex", "ceres", "polish".
 std::string to_string(Stage stage);
 /// Throws InvalidInput(field, ...) for a name other than simplex, ceres, polish, continuation.
 Stage stage_from_string(const std::string& name, const std::string& field = "solver.stages");
@@ -33,8 +35,10 @@ enum class Termination {
   NotEvaluable,    ///< the residual cannot be evaluated at the point reached (or at the start)
   Diverged,        ///< an unknown ran past divergence_bound, or the cost became infinite
 };
+/// "converged", "maximum-evaluations", "stalled", "not-evaluable", "diverged".
 std::string to_string(Termination termination);
 
+/// The simplex stage (Nelder-Mead).
 struct SimplexOptions {
   double step_fraction = 0.1;   ///< initial step of unknown j: max(min_step, step_fraction |x_j|)
   double min_step = 0.05;       ///< scaled units
@@ -42,9 +46,10 @@ struct SimplexOptions {
                                 ///< stops (a last simplex runs to the cost target or the budget)
 };
 
+/// The ceres stage (Levenberg-Marquardt in double, exact derivatives).
 struct CeresStageOptions {
   double function_tolerance = 1e-30;   ///< ceres::Solver::Options, same meaning
-  double gradient_tolerance = 1e-30;
+  double gradient_tolerance = 1e-30;   ///< ceres::Solver::Options, same meaning
   double parameter_tolerance = 1e-17;  ///< relative step; below double's epsilon it never stops early
 };
 
@@ -64,34 +69,37 @@ struct ContinuationOptions {
   double max_jump = 0.25;
 };
 
+/// The polish stage (Newton at the working precision).
 struct PolishOptions {
   int max_iterations = 40;      ///< Newton steps
   int max_halvings = 12;        ///< halvings of a step that does not lower |r| before the stage stops
   double step_floor_ulps = 4;   ///< stop when every |dx_j| <= this many ulps of max(1, |x_j|)
 };
 
+/// Options of a solve (a problem file's "solver" object): the stages and their constants, each
+/// with its default. validate() checks them; solve() calls it.
 struct SolveOptions {
   /// Each at most once, in order. The default was measured best on basins of the paper's example
   /// (README, "Basins"): the local stages, then the length/right-end homotopy where they failed.
   std::vector<Stage> stages{Stage::Simplex, Stage::Ceres, Stage::Continuation};
   double tolerance = 1e-12;     ///< target for the residual norm (scaled units)
   int max_evaluations = 5000;   ///< per stage, residual evaluations (a Jacobian counts as one)
-  SimplexOptions simplex;
-  CeresStageOptions ceres;
-  PolishOptions polish;
-  ContinuationOptions continuation;
+  SimplexOptions simplex;       ///< the simplex stage
+  CeresStageOptions ceres;      ///< the ceres stage
+  PolishOptions polish;         ///< the polish stage
+  ContinuationOptions continuation;  ///< the continuation stage
   /// Deflation (Farrell, Birkisson & Funke 2015): known roots (in the order of the unknowns,
   /// scaled units) that the simplex and ceres stages are pushed away from, by minimising
   /// m(x) r(x) with m(x) = prod_i (1 / |x - x_i|^2 + deflation_shift), so that a solve from
   /// the same start finds another root. The status is judged on r itself; polish and
   /// continuation ignore it.
   std::vector<std::vector<double>> deflated_roots;
-  double deflation_shift = 1;
+  double deflation_shift = 1;  ///< sigma of the deflation factor (> 0)
   double divergence_bound = 1e8;  ///< |x_j| beyond this (scaled units) ends the solve as Diverged
   /// Compute the numerical rank of dr/dx at the result (2 n evaluations at the working precision):
   /// singular values above rank_threshold times the largest count.
   bool compute_rank = false;
-  double rank_threshold = 1e-8;
+  double rank_threshold = 1e-8;  ///< relative singular-value threshold of the rank
 
   /// Throws InvalidInput naming "solver.<field>" ("solver.stages[1]", "solver.polish.max_halvings").
   void validate() const;
