@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ensembles/output_file.hpp"
+#include "ensembles/table_text.hpp"
 #include "kirchhoff/decimal.hpp"
 #include "kirchhoff/errors.hpp"
 #include "plot/plot_map.hpp"
@@ -32,8 +33,6 @@ int unknown_index(const std::vector<std::string>& names, const std::string& name
 }
 
 double finite_or_nan(double x) { return std::isfinite(x) ? x : std::numeric_limits<double>::quiet_NaN(); }
-
-Json number_or_null(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
 
 /// One start solved at the working precision: the task of the runner. Its record is one JSON line.
 std::string solve_start(const ProblemSpec& spec, const BasinOptions& options, std::size_t index) {
@@ -258,20 +257,6 @@ BasinMap map_basin(const ProblemSpec& spec, const BasinOptions& options) {
 }
 
 namespace {
-
-std::string csv_quoted(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
-
-std::string csv_number(double x) {
-  if (!std::isfinite(x)) return "";
-  std::ostringstream out;
-  out.precision(17);
-  out << x;
-  return out.str();
-}
 
 void write_starts_csv(const BasinMap& map, const std::string& path) {
   std::ostringstream csv;

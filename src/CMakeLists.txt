@@ -45,7 +45,7 @@ if(KIRCHHOFF_BUILD_CLI)
   # PNG pictures (internal: the commands and the ensemble drivers).
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
-  add_library(kirchhoff_plot STATIC plot/plot_rods.cpp plot/plot_map.cpp)
+  add_library(kirchhoff_plot STATIC plot/plot_rods.cpp plot/plot_map.cpp plot/plot_3d.cpp)
   target_include_directories(kirchhoff_plot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(kirchhoff_plot PUBLIC PkgConfig::PLPLOT)
   target_compile_options(kirchhoff_plot PRIVATE ${KIRCHHOFF_WARNINGS})
@@ -59,6 +59,7 @@ if(KIRCHHOFF_BUILD_CLI)
     cli/cmd_placeholders.cpp
     cli/cmd_paper.cpp
     cli/cmd_basin.cpp
+    cli/cmd_scene.cpp
   )
   set_target_properties(kirchhoff_cli PROPERTIES OUTPUT_NAME kirchhoff
                         RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

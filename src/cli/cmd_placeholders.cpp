@@ -28,8 +28,5 @@ Command add_precision_command_placeholder(CLI::App& app) {
 Command add_continue_command_placeholder(CLI::App& app) {
   return placeholder(app, "continue", "trace the solution's branch in one parameter");
 }
-Command add_scene_command_placeholder(CLI::App& app) {
-  return placeholder(app, "scene", "solve every rod of a scene, write VTK, OBJ, CSV, JSON, PNG");
-}
 
 }  // namespace kirchhoff::cli
