@@ -85,7 +85,7 @@ void plot_3d(const std::vector<Curve3>& curves, const std::vector<Arrow3>& arrow
   plscol0(kInk, 0, 0, 0);
   pladv(0);
   plvpor(0.02, 0.98, 0.02, 0.92);
-  plwind(-0.95, 0.95, -0.4, 1.2);
+  plwind(-0.95, 0.95, -0.4, 1.2 + 0.06 * static_cast<double>(options.legend.size()));
   plcol0(kInk);
   plw3d(1.0, 1.0, 1.0, centre[0] - half, centre[0] + half, centre[1] - half, centre[1] + half, centre[2] - half,
         centre[2] + half, options.altitude, options.azimuth);
@@ -107,8 +107,10 @@ void plot_3d(const std::vector<Curve3>& curves, const std::vector<Arrow3>& arrow
   for (const Arrow3& a : arrows) {
     plcol0(a.colour);
     draw_arrow(a);
+    plschr(0.0, 1.4);
     if (!a.label.empty()) plptex3(a.to[0], a.to[1], a.to[2], 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, a.label.c_str());
   }
+  plschr(0.0, 1.0);
   plwidth(1.0);
   // The legend: one line per entry under the title, in its colour.
   for (std::size_t i = 0; i < options.legend.size(); ++i) {
