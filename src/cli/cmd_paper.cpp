@@ -1,7 +1,10 @@
 // `kirchhoff paper [--json] [--out DIR]`: the paper's example (Sec. 4, Table 1: a human hair,
 // clamped at the origin, loaded at the right end) for L = 10, 20, 30 from the paper's starts,
 // solved in double and at 256 bits, beside the values the paper prints; the printed end values
-// checked as roots; every solution confirmed by the shooting baseline; DIR/paper_rods.png.
+// checked as roots; every solution confirmed by the shooting baseline; DIR/paper_rods.png draws
+// every equilibrium known for each L (ours, the root nearest the paper's, and those a 9x9 basin
+// map over (M3, P) in [-2, 2]^2 reaches), labelled.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -15,6 +18,7 @@
 
 #include "cli/cli_support.hpp"
 #include "cli/commands.hpp"
+#include "ensembles/basin.hpp"
 #include "io/solve_json.hpp"
 #include "kirchhoff/paper_example.hpp"
 #include "kirchhoff/solver.hpp"
@@ -105,6 +109,42 @@ std::vector<Vec3<double>> centreline(const BoundaryProblem<double>& problem, con
   return points;
 }
 
+/// An equilibrium drawn in the figure.
+struct DrawnRod {
+  std::vector<Vec3<double>> points;
+  std::string label;
+  int column = 0;  ///< the L it belongs to (index in Table 1)
+};
+
+/// Every equilibrium known for a column: the basin map's (a 9x9 grid of starts over
+/// (M3, P) in [-2, 2]^2, simplex then ceres to 1e-12, in double) and the `known` roots (ours, the
+/// one nearest the paper's), one each (the same unknowns to 1e-6 (1 + |x|)), in order of M3.
+std::vector<DrawnRod> equilibria_of(const ProblemSpec& spec, const BoundaryProblem<double>& problem,
+                                    std::vector<std::vector<double>> known, int column) {
+  ensembles::BasinOptions basin;
+  basin.axes = {ensembles::BasinAxis{"M3", -2, 2, 9}, ensembles::BasinAxis{"P", -2, 2, 9}};
+  basin.solve.stages = {Stage::Simplex, Stage::Ceres};
+  basin.solve.tolerance = 1e-12;
+  basin.runner.progress = false;
+  for (const ensembles::Equilibrium& e : ensembles::map_basin(spec, basin).equilibria) known.push_back(e.unknowns_double);
+  std::vector<std::vector<double>> distinct;
+  for (const std::vector<double>& x : known) {
+    if (!(std::sqrt(2 * problem.cost(x)) <= 1e-8)) continue;  // not a root (a failed solve)
+    const bool seen = std::any_of(distinct.begin(), distinct.end(), [&](const std::vector<double>& y) {
+      return std::abs(x[0] - y[0]) <= 1e-6 * (1 + std::abs(y[0])) && std::abs(x[1] - y[1]) <= 1e-6 * (1 + std::abs(y[1]));
+    });
+    if (!seen) distinct.push_back(x);
+  }
+  std::sort(distinct.begin(), distinct.end());
+  std::vector<DrawnRod> drawn;
+  for (const std::vector<double>& x : distinct)
+    drawn.push_back({centreline(problem, x, 200),
+                     std::string("L = ") + kTable1[column].length + ": (M3, P) = (" + fmt(x[0], "%.4f") + ", " +
+                         fmt(x[1], "%.4f") + ")",
+                     column});
+  return drawn;
+}
+
 int run_paper(const PaperCommandOptions& options) {
   nlohmann::ordered_json columns = nlohmann::ordered_json::array();
   std::vector<std::vector<std::string>> rows;  // text table: label, then one cell per L
@@ -114,10 +154,11 @@ int run_paper(const PaperCommandOptions& options) {
     rows.push_back({label});
     return rows.back();
   };
-  std::vector<std::vector<Vec3<double>>> curves;
+  std::vector<DrawnRod> curves;
   bool all_converged = true;
 
   for (const PaperColumn& c : kTable1) {
+    const int column_index = static_cast<int>(&c - kTable1);
     const ProblemSpec spec = paper_spec(c);
     const BoundaryProblem<double> problem(spec);
     const std::vector<double> start = problem.start();
@@ -172,7 +213,8 @@ int run_paper(const PaperCommandOptions& options) {
     const double shoot_diff = distance(shoot.unknowns, ours.unknowns);
     const double shoot_mpfr_diff = distance(shoot_mpfr.unknowns, mpfr_unknowns);
 
-    if (ours.status != SolveStatus::Failed) curves.push_back(centreline(problem, ours.unknowns, 200));
+    for (DrawnRod& rod : equilibria_of(spec, problem, {ours.unknowns, nearest.unknowns}, column_index))
+      curves.push_back(std::move(rod));
 
     nlohmann::ordered_json column{
         {"L", c.length_value},
@@ -235,13 +277,13 @@ int run_paper(const PaperCommandOptions& options) {
   double mean[3] = {0, 0, 0}, var[3] = {0, 0, 0};
   std::size_t count = 0;
   for (const auto& c : curves)
-    for (const auto& p : c) {
+    for (const auto& p : c.points) {
       for (int k = 0; k < 3; ++k) mean[k] += p[k];
       ++count;
     }
   for (double& m : mean) m /= std::max<std::size_t>(count, 1);
   for (const auto& c : curves)
-    for (const auto& p : c)
+    for (const auto& p : c.points)
       for (int k = 0; k < 3; ++k) var[k] += (p[k] - mean[k]) * (p[k] - mean[k]);
   int smallest = 0;
   for (int k = 1; k < 3; ++k)
@@ -249,17 +291,24 @@ int run_paper(const PaperCommandOptions& options) {
   const int ax = smallest == 0 ? 1 : 0, ay = smallest == 2 ? 1 : 2;
   const char* names[3] = {"x", "y", "z"};
   std::vector<plot::Curve> plotted;
-  for (std::size_t i = 0; i < curves.size(); ++i) {
+  // One colour per L (red, green, blue), one line style per equilibrium of that L.
+  static const int kColumnColours[] = {1, 3, 9};
+  std::vector<int> per_column(std::size(kTable1), 0);
+  for (const DrawnRod& rod : curves) {
     plot::Curve curve;
-    for (const auto& p : curves[i]) {
+    for (const auto& p : rod.points) {
       curve.x.push_back(p[ax]);
       curve.y.push_back(p[ay]);
     }
-    curve.label = std::string("L = ") + kTable1[i].length + " cm";
+    curve.label = rod.label;
+    curve.colour = kColumnColours[rod.column];
+    curve.style = 1 + per_column[static_cast<std::size_t>(rod.column)]++ % 8;
     plotted.push_back(curve);
   }
   plot::PlotOptions plot_options;
-  plot_options.title = "Shu & Weber Fig. 2: rods solved from Table 1's starts";
+  plot_options.title = "Shu & Weber Fig. 2: every equilibrium found for each L";
+  plot_options.legend_outside = true;
+  plot_options.width = 1100, plot_options.height = 700;
   plot_options.x_label = std::string(names[ax]) + " (cm)";
   plot_options.y_label = std::string(names[ay]) + " (cm)";
   const std::string png = (dir / "paper_rods.png").string();

@@ -23,7 +23,7 @@ void plot_curves(const std::vector<Curve>& curves, const PlotOptions& options, c
   // A margin of 8% (and a unit range around a single point); room for the legend on top.
   const double dx = std::max(xmax - xmin, 1e-12), dy = std::max(ymax - ymin, 1e-12);
   xmin -= 0.08 * dx, xmax += 0.08 * dx;
-  ymin -= 0.08 * dy, ymax += 0.30 * dy;
+  ymin -= 0.08 * dy, ymax += (options.legend_outside ? 0.08 : 0.30) * dy;
 
   if (std::FILE* probe = std::fopen(file.c_str(), "wb")) {
     std::fclose(probe);
@@ -39,7 +39,19 @@ void plot_curves(const std::vector<Curve>& curves, const PlotOptions& options, c
   plinit();
   plscol0(15, 0, 0, 0);  // colour 15 (axes, text) black on the white background
   plcol0(15);
-  plenv(xmin, xmax, ymin, ymax, options.equal_aspect ? 1 : 0, 0);
+  if (options.legend_outside) {
+    // The plot in the left part of the page, the legend beside it.
+    pladv(0);
+    if (options.equal_aspect) {
+      plvpas(0.08, 0.55, 0.1, 0.9, (ymax - ymin) / (xmax - xmin));
+    } else {
+      plvpor(0.08, 0.55, 0.1, 0.9);
+    }
+    plwind(xmin, xmax, ymin, ymax);
+    plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
+  } else {
+    plenv(xmin, xmax, ymin, ymax, options.equal_aspect ? 1 : 0, 0);
+  }
   pllab(options.x_label.c_str(), options.y_label.c_str(), options.title.c_str());
 
   static const PLINT colors[] = {1, 3, 9, 8, 4, 10, 12, 13};  // red, green, blue, brown, ...
@@ -48,21 +60,26 @@ void plot_curves(const std::vector<Curve>& curves, const PlotOptions& options, c
   std::vector<PLFLT> line_widths(n, 2.0);
   std::vector<const char*> text(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const PLINT col = colors[i % (sizeof colors / sizeof colors[0])];
+    const PLINT col = curves[i].colour > 0 ? curves[i].colour : colors[i % (sizeof colors / sizeof colors[0])];
     line_colors[i] = col;
+    line_styles[i] = std::clamp(curves[i].style, 1, 8);
     text_colors[i] = 15;
     text[i] = curves[i].label.c_str();
     plcol0(col);
     plwidth(2.0);
+    pllsty(line_styles[i]);
     std::vector<PLFLT> x(curves[i].x.begin(), curves[i].x.end()), y(curves[i].y.begin(), curves[i].y.end());
     plline(static_cast<PLINT>(std::min(x.size(), y.size())), x.data(), y.data());
   }
   plwidth(1.0);
+  pllsty(1);
   if (n > 0) {
     PLFLT legend_width = 0, legend_height = 0;
     plcol0(15);
     pllegend(&legend_width, &legend_height, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
-             PL_POSITION_TOP | PL_POSITION_RIGHT | PL_POSITION_INSIDE, 0.02, 0.02, 0.12, 0, 15, 1, 0, 0,
+             options.legend_outside ? PL_POSITION_RIGHT | PL_POSITION_OUTSIDE
+                                    : PL_POSITION_TOP | PL_POSITION_RIGHT | PL_POSITION_INSIDE,
+             0.02, options.legend_outside ? 0.0 : 0.02, 0.12, 0, 15, 1, 0, 0,
              static_cast<PLINT>(n), opt.data(), 1.0, 1.0, 2.0, 1.0, text_colors.data(), text.data(), nullptr,
              nullptr, nullptr, nullptr, line_colors.data(), line_styles.data(), line_widths.data(), nullptr,
              nullptr, nullptr, nullptr);

@@ -10,6 +10,8 @@ namespace kirchhoff::plot {
 struct Curve {
   std::vector<double> x, y;
   std::string label;  ///< legend entry
+  int colour = 0;     ///< PLplot cmap0 index; 0 = the next of the plot's cycle
+  int style = 1;      ///< PLplot line style 1 (solid) to 8
 };
 
 struct PlotOptions {
@@ -17,6 +19,7 @@ struct PlotOptions {
   std::string x_label, y_label;
   int width = 800, height = 600;  ///< pixels
   bool equal_aspect = true;       ///< the same scale on both axes (true shapes)
+  bool legend_outside = false;    ///< the legend right of the plot (for many curves) instead of inside it
 };
 
 /// Draws the curves with a legend into `file` (PNG). Throws std::runtime_error if PLplot fails.
