@@ -11,6 +11,7 @@ packages=(
   libflint-arb-dev libflint-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin
+  python3-vtk9
 )
 missing=()
 for p in "${packages[@]}"; do

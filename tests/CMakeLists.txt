@@ -54,3 +54,29 @@ set_tests_properties(package_consumer PROPERTIES LABELS slow TIMEOUT 600)
 # The generator of tests/data/reference_states.txt (run by hand; see its header).
 add_executable(make_reference_states EXCLUDE_FROM_ALL data/make_reference_states.cpp)
 target_link_libraries(make_reference_states PRIVATE kirchhoff::kirchhoff)
+
+# Scenes and pictures (tests/scene/check_scene.py): the CLI's files read by VTK's own reader
+# (python3-vtk9), a strict OBJ parser and a PNG decoder. Needs a python3 that imports vtk.
+if(TARGET kirchhoff_cli)
+  set(KIRCHHOFF_VTK_PYTHON "")
+  foreach(candidate /usr/bin/python3 python3)
+    find_program(_python NAMES ${candidate} NO_CACHE)
+    if(_python AND NOT KIRCHHOFF_VTK_PYTHON)
+      execute_process(COMMAND ${_python} -c "import vtk" RESULT_VARIABLE _no_vtk OUTPUT_QUIET ERROR_QUIET)
+      if(_no_vtk EQUAL 0)
+        set(KIRCHHOFF_VTK_PYTHON ${_python})
+      endif()
+    endif()
+    unset(_python)
+  endforeach()
+  if(KIRCHHOFF_VTK_PYTHON)
+    foreach(mode patch frames input resume mpi pictures)
+      add_test(NAME scene_${mode}
+               COMMAND ${KIRCHHOFF_VTK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scene/check_scene.py
+                       --program $<TARGET_FILE:kirchhoff_cli> --source ${PROJECT_SOURCE_DIR} ${mode})
+      set_tests_properties(scene_${mode} PROPERTIES LABELS scene TIMEOUT 300)
+    endforeach()
+  else()
+    message(STATUS "kirchhoff: no python3 with vtk (python3-vtk9): the scene tests are not added")
+  endif()
+endif()
