@@ -4,6 +4,8 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <exception>
+#include <future>
 #include <limits>
 #include <sstream>
 #include <type_traits>
@@ -445,11 +447,23 @@ void write_scene_png(const SceneResult& result, const std::string& path) {
 
 void write_scene(const SceneResult& result, const std::string& folder) {
   const std::filesystem::path dir(folder);
-  write_rods_csv(result, (dir / "rods.csv").string());
-  write_report_json(result, (dir / "report.json").string());
-  write_vtp(result, (dir / "scene.vtp").string());
-  write_obj(result, (dir / "scene.obj").string());
-  write_scene_png(result, (dir / "scene.png").string());
+  // Three writers at once (the picture, PLplot's, on this thread): a 10,000-rod scene spends as
+  // long on its files as on a core's share of the solves.
+  auto text = std::async(std::launch::async, [&] {
+    write_rods_csv(result, (dir / "rods.csv").string());
+    write_report_json(result, (dir / "report.json").string());
+    write_obj(result, (dir / "scene.obj").string());
+  });
+  auto vtk = std::async(std::launch::async, [&] { write_vtp(result, (dir / "scene.vtp").string()); });
+  std::exception_ptr failure;
+  try {
+    write_scene_png(result, (dir / "scene.png").string());
+  } catch (...) {
+    failure = std::current_exception();
+  }
+  text.get();  // rethrows a writer's exception
+  vtk.get();
+  if (failure) std::rethrow_exception(failure);
 }
 
 }  // namespace kirchhoff::ensembles
