@@ -59,19 +59,6 @@ std::string solve_start(const ProblemSpec& spec, const BasinOptions& options, st
   });
 }
 
-SolveStatus status_from_string(const std::string& name) {
-  for (SolveStatus s : {SolveStatus::Converged, SolveStatus::NotConverged, SolveStatus::Failed})
-    if (to_string(s) == name) return s;
-  return SolveStatus::Failed;
-}
-
-Termination termination_from_string(const std::string& name) {
-  for (Termination t : {Termination::Converged, Termination::MaxEvaluations, Termination::Stalled,
-                        Termination::NotEvaluable, Termination::Diverged})
-    if (to_string(t) == name) return t;
-  return Termination::NotEvaluable;
-}
-
 BasinStart start_from_record(const TaskRecord& record, const BasinOptions& options) {
   BasinStart start;
   const std::size_t columns = static_cast<std::size_t>(options.axes[1].points);

@@ -191,19 +191,6 @@ std::string solve_rod(const ProblemSpec& spec, const SceneOutput& output) {
   });
 }
 
-SolveStatus status_from_string(const std::string& name) {
-  for (SolveStatus s : {SolveStatus::Converged, SolveStatus::NotConverged, SolveStatus::Failed})
-    if (to_string(s) == name) return s;
-  return SolveStatus::Failed;
-}
-
-Termination termination_from_string(const std::string& name) {
-  for (Termination t : {Termination::Converged, Termination::MaxEvaluations, Termination::Stalled,
-                        Termination::NotEvaluable, Termination::Diverged})
-    if (to_string(t) == name) return t;
-  return Termination::NotEvaluable;
-}
-
 /// Reads a record back (from this run, another rank or the journal).
 SceneRod rod_from_record(const TaskRecord& record, const ProblemSpec& spec) {
   SceneRod rod;

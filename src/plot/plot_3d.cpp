@@ -9,6 +9,8 @@
 
 #include <plplot.h>
 
+#include "plot/png_page.hpp"
+
 namespace kirchhoff::plot {
 
 namespace {
@@ -70,19 +72,7 @@ void plot_3d(const std::vector<Curve3>& curves, const std::vector<Arrow3>& arrow
   Point centre;
   for (int k = 0; k < 3; ++k) centre[k] = (low[k] + high[k]) / 2;
 
-  if (std::FILE* probe = std::fopen(file.c_str(), "wb")) {
-    std::fclose(probe);
-  } else {
-    throw std::runtime_error("plot: cannot write " + file);
-  }
-  plsstrm(0);
-  plsdev("pngcairo");
-  plsfnam(file.c_str());
-  const std::string geometry = std::to_string(options.width) + "x" + std::to_string(options.height);
-  plsetopt("geometry", geometry.c_str());
-  plscolbg(255, 255, 255);
-  plinit();
-  plscol0(kInk, 0, 0, 0);
+  detail::begin_png_page(file, options.width, options.height);
   pladv(0);
   plvpor(0.02, 0.98, 0.02, 0.92);
   plwind(-0.95, 0.95, -0.4, 1.2 + 0.06 * static_cast<double>(options.legend.size()));

@@ -7,6 +7,8 @@
 
 #include <plplot.h>
 
+#include "plot/png_page.hpp"
+
 namespace kirchhoff::plot {
 
 namespace {
@@ -33,25 +35,13 @@ void plot_cell_map(const CellMap& map, const std::string& file) {
   const std::size_t cells = static_cast<std::size_t>(map.columns) * static_cast<std::size_t>(map.rows);
   if (map.columns < 1 || map.rows < 1 || map.category.size() != cells || map.shade.size() != cells)
     throw std::runtime_error("plot: malformed cell map");
-  if (std::FILE* probe = std::fopen(file.c_str(), "wb")) {
-    std::fclose(probe);
-  } else {
-    throw std::runtime_error("plot: cannot write " + file);
-  }
   // Cell edges: half a cell beyond the first and last centres.
   const double dx = map.columns > 1 ? (map.x_range[1] - map.x_range[0]) / (map.columns - 1) : 1.0;
   const double dy = map.rows > 1 ? (map.y_range[1] - map.y_range[0]) / (map.rows - 1) : 1.0;
   const double x0 = map.x_range[0] - dx / 2, x1 = map.x_range[0] + dx * (map.columns - 0.5);
   const double y0 = map.y_range[0] - dy / 2, y1 = map.y_range[0] + dy * (map.rows - 0.5);
 
-  plsstrm(0);
-  plsdev("pngcairo");
-  plsfnam(file.c_str());
-  const std::string geometry = std::to_string(map.width) + "x" + std::to_string(map.height);
-  plsetopt("geometry", geometry.c_str());
-  plscolbg(255, 255, 255);
-  plinit();
-  plscol0(kInk, 0, 0, 0);
+  detail::begin_png_page(file, map.width, map.height);
   for (std::size_t c = 0; c < kPalette.size(); ++c)
     plscol0(static_cast<PLINT>(c + 1), kPalette[c][0], kPalette[c][1], kPalette[c][2]);
   pladv(0);

@@ -9,6 +9,8 @@
 
 #include <plplot.h>
 
+#include "plot/png_page.hpp"
+
 namespace kirchhoff::plot {
 
 void plot_curves(const std::vector<Curve>& curves, const PlotOptions& options, const std::string& file) {
@@ -25,19 +27,7 @@ void plot_curves(const std::vector<Curve>& curves, const PlotOptions& options, c
   xmin -= 0.08 * dx, xmax += 0.08 * dx;
   ymin -= 0.08 * dy, ymax += (options.legend_outside ? 0.08 : 0.30) * dy;
 
-  if (std::FILE* probe = std::fopen(file.c_str(), "wb")) {
-    std::fclose(probe);
-  } else {
-    throw std::runtime_error("plot: cannot write " + file);
-  }
-  plsstrm(0);
-  plsdev("pngcairo");
-  plsfnam(file.c_str());
-  const std::string geometry = std::to_string(options.width) + "x" + std::to_string(options.height);
-  plsetopt("geometry", geometry.c_str());
-  plscolbg(255, 255, 255);  // white background, black axes
-  plinit();
-  plscol0(15, 0, 0, 0);  // colour 15 (axes, text) black on the white background
+  detail::begin_png_page(file, options.width, options.height);
   plcol0(15);
   if (options.legend_outside) {
     // The plot in the left part of the page, the legend beside it.
