@@ -106,6 +106,11 @@ Scene parse_scene(const nlohmann::json& document) {
   if (!document.contains("rods")) throw InvalidInput("rods", "missing");
   const Json& rods = document.at("rods");
   if (!rods.is_array() || rods.empty()) throw InvalidInput("rods", "expected a non-empty array of rods");
+  const double points = static_cast<double>(rods.size()) * (scene.output.samples + 1);
+  if (points > kMaxScenePoints)
+    throw InvalidInput("output.samples", "(samples + 1) x " + std::to_string(rods.size()) + " rods = " +
+                                             Decimal(points).text + " points, more than a scene holds (" +
+                                             Decimal(kMaxScenePoints).text + ")");
   scene.rods.reserve(rods.size());
   for (std::size_t i = 0; i < rods.size(); ++i) {
     const Json& rod = rods[i];

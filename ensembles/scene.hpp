@@ -25,6 +25,8 @@ struct SceneOutput {
   bool frames = false;
 };
 inline constexpr int kMaxSceneSamples = 100000;
+/// At most this many points in a scene (rods x (samples + 1)): ~1 GB of positions, 4 with frames.
+inline constexpr double kMaxScenePoints = 5e7;
 
 struct Scene {
   std::vector<ProblemSpec> rods;  ///< defaults merged in, each validated

@@ -315,6 +315,7 @@ def mode_input(tmp):
     bad(scene(rods=[3]), "rods[0]")
     bad(scene(output={"samples": 0}), "output.samples")
     bad(scene(output={"frames": "yes"}), "output.frames")
+    bad(scene(rods=[{}] * 600, output={"samples": 100000}), "output.samples", "points")
     bad(scene(output={"colour": 1}), "output.colour")
     bad(scene(extra=1), "extra")
     bad(dict(scene(), kind="clamped-loaded"), "kind")
