@@ -55,6 +55,11 @@ set_tests_properties(package_consumer PROPERTIES LABELS slow TIMEOUT 600)
 add_executable(make_reference_states EXCLUDE_FROM_ALL data/make_reference_states.cpp)
 target_link_libraries(make_reference_states PRIVATE kirchhoff::kirchhoff)
 
+if(TARGET kirchhoff_ensembles)
+  kirchhoff_add_test(test_scene LABEL unit SOURCES test_scene.cpp)
+  target_link_libraries(test_scene PRIVATE kirchhoff_ensembles)
+endif()
+
 # Scenes and pictures (tests/scene/check_scene.py): the CLI's files read by VTK's own reader
 # (python3-vtk9), a strict OBJ parser and a PNG decoder. Needs a python3 that imports vtk.
 if(TARGET kirchhoff_cli)
