@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ensembles/output_file.hpp"
+#include "ensembles/table_text.hpp"
 #include "kirchhoff/decimal.hpp"
 #include "kirchhoff/errors.hpp"
 #include "plot/plot_map.hpp"
@@ -32,8 +33,6 @@ int unknown_index(const std::vector<std::string>& names, const std::string& name
 }
 
 double finite_or_nan(double x) { return std::isfinite(x) ? x : std::numeric_limits<double>::quiet_NaN(); }
-
-Json number_or_null(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
 
 std::vector<double> to_doubles(const std::vector<std::string>& decimals) {
   std::vector<double> out;
@@ -88,19 +87,6 @@ std::string solve_start(const ProblemSpec& spec, const BasinOptions& options, st
                 {"deflated", deflated}}
         .dump();
   });
-}
-
-SolveStatus status_from_string(const std::string& name) {
-  for (SolveStatus s : {SolveStatus::Converged, SolveStatus::NotConverged, SolveStatus::Failed})
-    if (to_string(s) == name) return s;
-  return SolveStatus::Failed;
-}
-
-Termination termination_from_string(const std::string& name) {
-  for (Termination t : {Termination::Converged, Termination::MaxEvaluations, Termination::Stalled,
-                        Termination::NotEvaluable, Termination::Diverged})
-    if (to_string(t) == name) return t;
-  return Termination::NotEvaluable;
 }
 
 BasinStart start_from_record(const TaskRecord& record, const BasinOptions& options) {
@@ -295,20 +281,6 @@ BasinMap map_basin(const ProblemSpec& spec, const BasinOptions& options) {
 }
 
 namespace {
-
-std::string csv_quoted(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
-
-std::string csv_number(double x) {
-  if (!std::isfinite(x)) return "";
-  std::ostringstream out;
-  out.precision(17);
-  out << x;
-  return out.str();
-}
 
 void write_starts_csv(const BasinMap& map, const std::string& path) {
   std::ostringstream csv;

@@ -12,6 +12,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin
   doxygen
+  python3-vtk9
 )
 missing=()
 for p in "${packages[@]}"; do
