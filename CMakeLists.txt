@@ -34,6 +34,7 @@ find_path(ARB_INCLUDE_DIR arb.h PATH_SUFFIXES flint REQUIRED)
 set(KIRCHHOFF_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wno-psabi -Wno-restrict)
 
 add_subdirectory(src)
+add_subdirectory(precision)
 if(KIRCHHOFF_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -49,6 +49,7 @@ if(KIRCHHOFF_BUILD_CLI)
     cli/cmd_solve.cpp
     cli/cmd_bench.cpp
     cli/cmd_placeholders.cpp
+    cli/cmd_precision.cpp
     cli/cmd_paper.cpp
     plot/plot_rods.cpp
   )
@@ -56,7 +57,7 @@ if(KIRCHHOFF_BUILD_CLI)
                         RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
-  target_link_libraries(kirchhoff_cli PRIVATE kirchhoff_io kirchhoff_bench_cases CLI11::CLI11 PkgConfig::PLPLOT)
+  target_link_libraries(kirchhoff_cli PRIVATE kirchhoff_io kirchhoff_precision kirchhoff_bench_cases CLI11::CLI11 PkgConfig::PLPLOT)
   target_compile_options(kirchhoff_cli PRIVATE ${KIRCHHOFF_WARNINGS})
   install(TARGETS kirchhoff_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

@@ -279,14 +279,16 @@ double gradient_norm(const MatrixT<T>& J, const std::vector<T>& r) {
   return std::sqrt(sum);
 }
 
-template <class T>
-std::vector<T> newton_polish(const BoundaryProblem<T>& problem, std::vector<T> x, const SolveOptions& options,
+/// Newton at the working precision on any residual `residual(x, r)` with m entries (false where
+/// it cannot be evaluated): the closed form's (solve) and the Taylor shooting's.
+template <class T, class Residual>
+std::vector<T> newton_polish(const Residual& residual, int m, std::vector<T> x, const SolveOptions& options,
                              StageSummary& stage) {
   using std::abs;
   const PolishOptions& o = options.polish;
   std::vector<T> r;
   int evals = 1;
-  if (!detail::try_residual(problem, x, r)) {
+  if (!residual(x, r)) {
     stage.message = "residual not evaluable at the start";
     stage.evaluations = evals;
     return x;
@@ -299,7 +301,7 @@ std::vector<T> newton_polish(const BoundaryProblem<T>& problem, std::vector<T> x
       break;
     }
     MatrixT<T> J;
-    if (!detail::jacobian(problem, x, J, evals)) {
+    if (!detail::jacobian_of(residual, m, x, J, evals)) {
       stage.message = "Jacobian not evaluable";
       break;
     }
@@ -326,7 +328,7 @@ std::vector<T> newton_polish(const BoundaryProblem<T>& problem, std::vector<T> x
       for (std::size_t j = 0; j < x.size(); ++j) trial[j] -= t * dx[j];
       std::vector<T> rt;
       ++evals;
-      if (!detail::try_residual(problem, trial, rt)) continue;
+      if (!residual(trial, rt)) continue;
       const T trial_norm = norm(rt);
       if (trial_norm < current) {
         x = trial;
@@ -472,7 +474,59 @@ struct ShootingResidual {
   }
 };
 
+/// The residual by the Taylor integration from the left end at the working precision of T.
+template <class T>
+struct TaylorShootingResidual {
+  const BoundaryProblem<T>* problem;
+  bool operator()(const std::vector<T>& x, std::vector<T>& r) const {
+    r.assign(problem->num_residuals(), T(0));
+    return detail::evaluates(
+        [&](T* out) {
+          TaylorIvp<T> ivp(problem->force(x), problem->twist_ratio());
+          const auto end = ivp.integrate(problem->initial_state(x), {problem->length()});
+          problem->template end_residual<T>(end.back(), out);
+        },
+        r.data(), problem->num_residuals());
+  }
+};
+
 }  // namespace
+
+template <class T>
+SolveSummary<T> solve_by_taylor_shooting(const BoundaryProblem<T>& problem, const std::vector<T>& start,
+                                         const SolveOptions& options) {
+  options.validate();
+  for (std::size_t k = 0; k < options.stages.size(); ++k)
+    if (options.stages[k] != Stage::Polish)
+      throw InvalidInput("solver.stages[" + std::to_string(k) + "]", "Taylor shooting runs the polish stage only");
+  const auto t0 = Clock::now();
+  SolveSummary<T> out;
+  out.kind = problem.kind();
+  out.precision_bits = ScalarTraits<T>::bits();
+  out.unknown_names = problem.unknown_names();
+  out.start = start;
+  out.tolerance = options.tolerance;
+  const TaylorShootingResidual<T> shot{&problem};
+  const auto cost = [&](const std::vector<T>& y) {
+    std::vector<T> r;
+    return shot(y, r) ? detail::half_squared_norm(r) : T(std::numeric_limits<double>::infinity());
+  };
+  std::vector<T> x = start;
+  out.initial_cost = cost(x);
+  if (!options.stages.empty())
+    out.stages.push_back(run_stage(Stage::Polish, x, cost, options, [&](StageSummary& stage) {
+      return newton_polish(shot, problem.num_residuals(), x, options, stage);
+    }));
+  out.unknowns = x;
+  std::vector<T> r;
+  const bool ok = shot(x, r);
+  int evaluations = 0;
+  finish_summary(out, ok, r, problem.num_unknowns(), options, [&](MatrixT<T>& J) {
+    return detail::jacobian_of(shot, problem.num_residuals(), x, J, evaluations);
+  });
+  out.seconds = seconds_since(t0);
+  return out;
+}
 
 SolveSummary<double> solve_by_shooting(const BoundaryProblem<double>& problem, const std::vector<double>& start,
                                        const SolveOptions& options, const Rk8pdOptions& ivp) {
@@ -561,7 +615,10 @@ SolveSummary<T> solve(const BoundaryProblem<T>& problem, const BoundaryProblem<d
           } else {
             return convert<T>(ceres_refine(problem_double, to_doubles(x), options, stage));
           }
-        case Stage::Polish: return newton_polish(problem, x, options, stage);
+        case Stage::Polish:
+          return newton_polish(
+              [&](const std::vector<T>& y, std::vector<T>& r) { return detail::try_residual(problem, y, r); },
+              problem.num_residuals(), x, options, stage);
       }
       return x;
     }));
@@ -588,7 +645,9 @@ SolveSummary<T> solve(const ProblemSpec& spec, const SolveOptions& options) {
   template struct SolveSummary<T>;                                                                   \
   template SolveSummary<T> solve<T>(const ProblemSpec&, const SolveOptions&);                        \
   template SolveSummary<T> solve<T>(const BoundaryProblem<T>&, const BoundaryProblem<double>&,       \
-                                    const std::vector<T>&, const SolveOptions&);
+                                    const std::vector<T>&, const SolveOptions&);                     \
+  template SolveSummary<T> solve_by_taylor_shooting<T>(const BoundaryProblem<T>&, const std::vector<T>&,  \
+                                                       const SolveOptions&);
 KIRCHHOFF_INSTANTIATE_SOLVE(double)
 KIRCHHOFF_INSTANTIATE_SOLVE(long double)
 KIRCHHOFF_INSTANTIATE_SOLVE(Binary128)

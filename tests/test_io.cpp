@@ -520,6 +520,49 @@ TEST_F(Program, EvalPrintsOneJsonDocument) {
   }
   EXPECT_EQ(run("eval " + file).status, 0);  // the table
 }
+
+/// `kirchhoff precision` (PROBLEM_FORMAT.md): precision.csv with the contract's columns first, a
+/// work-precision PNG, exit status 2 with the option named for bad options.
+TEST_F(Program, PrecisionCommandContract) {
+  const std::string problem = std::string(KIRCHHOFF_EXAMPLES) + "/paper_L10.json";
+  const std::string out = (directory_ / "study").string();
+  const ProgramRun result =
+      run("precision " + problem + " --bits 53,113,256 --repeats 1 --rk8pd-tolerances 1e-8 --taylor-bits 128 --out " + out);
+  ASSERT_EQ(result.status, 0) << result.out;
+  std::ifstream csv(out + "/precision.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("bits,digits_correct,predicted_digits,residual_norm,seconds,evaluations", 0), 0u) << header;
+  std::vector<std::string> rows;
+  for (std::string line; std::getline(csv, line);) rows.push_back(line);
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[2].rfind("256,", 0), 0u);
+  // A PNG of some substance (three curves with markers, axes and a legend: tens of kB).
+  const auto png = std::filesystem::path(out) / "work_precision.png";
+  ASSERT_TRUE(std::filesystem::exists(png));
+  EXPECT_GT(std::filesystem::file_size(png), 10000u);
+  std::ifstream png_file(png, std::ios::binary);
+  char signature[8] = {};
+  png_file.read(signature, 8);
+  EXPECT_EQ(std::string(signature + 1, 3), "PNG");
+  for (const char* name : {"baselines.csv", "sensitivity.csv"}) EXPECT_TRUE(std::filesystem::exists(out + "/" + name));
+
+  const ProgramRun as_json = run("precision " + problem + " --bits 53 --no-baselines --repeats 1 --json --out " + out);
+  ASSERT_EQ(as_json.status, 0);
+  const json document = json::parse(as_json.out);
+  EXPECT_EQ(document["status"], "ok");
+  EXPECT_EQ(document["study"]["closed_form"].size(), 1u);
+
+  expect_bad_input("precision " + problem + " --bits 53,10 --out " + out, "--bits");
+  expect_bad_input("precision " + problem + " --bits 53,x --out " + out, "--bits");
+  expect_bad_input("precision " + problem + " --repeats 0 --out " + out, "--repeats");
+  expect_bad_input("precision " + problem + " --taylor-bits 7 --out " + out, "--taylor-bits");
+  expect_bad_input("precision " + problem + " --rk8pd-tolerances 2 --out " + out, "--rk8pd-tolerances");
+  expect_bad_input("precision " + problem + " --bits 53", "--out");
+  expect_bad_input("precision --out " + out, "FILE");
+  expect_bad_input("precision " + problem + " --out " + problem + "/sub", "--out");
+  expect_bad_input("precision " + directory_.string() + "/missing.json --out " + out, "file");
+}
 #endif
 
 }  // namespace

@@ -122,9 +122,23 @@ struct SolveDigits {
   double F = 0, Mz = 0, M3 = 0, H = 0;
   struct End {
     double position = 0, d1 = 0, d2 = 0, force = 0, moment = 0;
+    double fewest() const { return std::min({position, d1, d2, force, moment}); }
   } left, right;
   bool evaluable = false;  ///< false: the reference residual could not be evaluated (all digits 0)
+  /// The fewest digits over the unknowns and both ends (0 when not evaluable).
+  double fewest() const {
+    double least = evaluable ? std::min(left.fewest(), right.fewest()) : 0;
+    for (double u : unknowns) least = std::min(least, u);
+    return least;
+  }
 };
+
+/// Digits of a sample of the solved rod against its reference, with the scales of SolveDigits
+/// (position max(|R|, L), d1, d2 1, force and moment the rod's scales of the sample's own loads);
+/// L and EI in the units of the problem.
+template <class T>
+SolveDigits::End sample_digits(const RodSample<T>& value, const RodSample<Mpfr>& reference, double L, double EI,
+                               int bits);
 
 /// Estimates the digits of the p-bit solution x of `problem` (bits: its precision) against
 /// `reference`, the same problem at reference_bits(bits); call with the Mpfr precision set to
@@ -132,5 +146,12 @@ struct SolveDigits {
 template <class T>
 SolveDigits solve_digits(const BoundaryProblem<T>& problem, const std::vector<T>& x,
                          const BoundaryProblem<Mpfr>& reference, int bits);
+
+/// The same against a given root of `reference` (at the current Mpfr precision): solve_digits
+/// passes the Newton-corrected root; a precision study passes a root solved independently at a
+/// higher precision, so that the digits are the observed ones. `evaluable` is true.
+template <class T>
+SolveDigits solve_digits_against(const BoundaryProblem<T>& problem, const std::vector<T>& x,
+                                 const BoundaryProblem<Mpfr>& reference, const std::vector<Mpfr>& root, int bits);
 
 }  // namespace kirchhoff

@@ -193,4 +193,19 @@ class MpfrPrecisionGuard {
   mpfr_prec_t saved_bits_;
 };
 
+/// Calls body.template operator()<T>() with the scalar type of `bits`: 53 double, 64 long double,
+/// 113 Binary128, anything else Mpfr at that precision (set for the duration of the call).
+template <class Body>
+decltype(auto) with_scalar_for_bits(int bits, Body&& body) {
+  switch (bits) {
+    case 53: return body.template operator()<double>();
+    case 64: return body.template operator()<long double>();
+    case 113: return body.template operator()<Binary128>();
+    default: {
+      MpfrPrecisionGuard precision(bits);
+      return body.template operator()<Mpfr>();
+    }
+  }
+}
+
 }  // namespace kirchhoff

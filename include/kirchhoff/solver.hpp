@@ -92,6 +92,15 @@ SolveSummary<T> solve(const BoundaryProblem<T>& problem, const BoundaryProblem<d
 SolveSummary<double> solve_by_shooting(const BoundaryProblem<double>& problem, const std::vector<double>& start,
                                        const SolveOptions& options, const Rk8pdOptions& ivp = {});
 
+/// The high-precision shooting baseline: the same unknowns, start and residual, with the state at
+/// L from the Taylor integration (ivp.hpp, TaylorIvp<T> with its default order and guard bits) at
+/// the working precision of T. Only the `polish` stage (Newton at the working precision, as in
+/// solve()) is run; `simplex` and `ceres` are the double-precision shooting baseline's business
+/// (start from its result). Throws InvalidInput("solver.stages", ...) for other stages.
+template <class T>
+SolveSummary<T> solve_by_taylor_shooting(const BoundaryProblem<T>& problem, const std::vector<T>& start,
+                                         const SolveOptions& options);
+
 // ---------------------------------------------------------------------------------------------
 // Generic stages (any T). The residual callback returns false where it cannot evaluate.
 
@@ -121,27 +130,48 @@ bool try_residual(const BoundaryProblem<T>& problem, const std::vector<T>& x, st
   return evaluates([&](T* out) { problem.template residual<T>(x.data(), out); }, r.data(), problem.num_residuals());
 }
 
-/// Central-difference Jacobian in T: step eps^(1/3) max(1, |x_j|), error O(eps^(2/3)).
-template <class T>
-bool jacobian(const BoundaryProblem<T>& problem, const std::vector<T>& x, Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>& J, int& evaluations) {
+/// The relative step of a central-difference Jacobian.
+enum class DifferenceStep {
+  CubeRootEpsilon,    ///< eps^(1/3): error O(eps^(2/3)) where r is smooth on the scale of |x|
+  SquareRootEpsilon,  ///< eps^(1/2): error O(eps^(1/2)), and r need only be smooth on that scale
+                      ///< (near the separatrix r turns on a scale of 1/|J|, far below eps^(1/3))
+};
+
+/// Central-difference Jacobian in T of any residual `residual(x, r)` (false where it cannot be
+/// evaluated) with m entries: step h max(1, |x_j|), h as `step` says.
+template <class T, class Residual>
+bool jacobian_of(const Residual& residual, int m, const std::vector<T>& x,
+                 Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>& J, int& evaluations,
+                 DifferenceStep step = DifferenceStep::CubeRootEpsilon) {
   using std::abs;
   using std::cbrt;
-  const int m = problem.num_residuals(), n = problem.num_unknowns();
+  using std::sqrt;
+  const int n = static_cast<int>(x.size());
   J.resize(m, n);
-  const T h0 = cbrt(ScalarTraits<T>::epsilon());
+  const T h0 = step == DifferenceStep::CubeRootEpsilon ? T(cbrt(ScalarTraits<T>::epsilon()))
+                                                      : T(sqrt(ScalarTraits<T>::epsilon()));
   std::vector<T> xp = x, rp, rm;
   for (int j = 0; j < n; ++j) {
     const T h = h0 * std::max<T>(T(1), abs(x[j]));
     xp[j] = x[j] + h;
-    const bool ok_p = try_residual(problem, xp, rp);
+    const bool ok_p = residual(xp, rp);
     xp[j] = x[j] - h;
-    const bool ok_m = try_residual(problem, xp, rm);
+    const bool ok_m = residual(xp, rm);
     xp[j] = x[j];
     evaluations += 2;
     if (!ok_p || !ok_m) return false;
     for (int i = 0; i < m; ++i) J(i, j) = (rp[i] - rm[i]) / (2 * h);
   }
   return true;
+}
+
+/// Central-difference Jacobian of a problem's residual (jacobian_of).
+template <class T>
+bool jacobian(const BoundaryProblem<T>& problem, const std::vector<T>& x, Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>& J, int& evaluations,
+              DifferenceStep step = DifferenceStep::CubeRootEpsilon) {
+  return jacobian_of(
+      [&](const std::vector<T>& y, std::vector<T>& r) { return try_residual(problem, y, r); },
+      problem.num_residuals(), x, J, evaluations, step);
 }
 
 template <class T>

@@ -38,19 +38,8 @@ CLI::Option* add_json_flag(CLI::App& command, bool& json);
 /// The working precision: `--precision` if given, else the file's; checked against the range.
 int working_precision(const std::optional<int>& option_bits, int file_bits);
 
-/// Calls body.template operator()<T>() with the scalar type of `bits`: 53 double, 64 long double,
-/// 113 Binary128, anything else Mpfr at that precision (set for the duration of the call).
-template <class Body>
-decltype(auto) with_scalar_for_bits(int bits, Body&& body) {
-  switch (bits) {
-    case 53: return body.template operator()<double>();
-    case 64: return body.template operator()<long double>();
-    case 113: return body.template operator()<Binary128>();
-    default: {
-      MpfrPrecisionGuard precision(bits);
-      return body.template operator()<Mpfr>();
-    }
-  }
-}
+/// The scalar type of a precision in bits (scalar.hpp): 53 double, 64 long double, 113 Binary128,
+/// anything else Mpfr at that precision.
+using kirchhoff::with_scalar_for_bits;
 
 }  // namespace kirchhoff::cli

@@ -25,9 +25,6 @@ Command placeholder(CLI::App& app, const std::string& name, const std::string& d
 Command add_basin_command_placeholder(CLI::App& app) {
   return placeholder(app, "basin", "basin-of-convergence map over starting guesses");
 }
-Command add_precision_command_placeholder(CLI::App& app) {
-  return placeholder(app, "precision", "speed against error over working precisions");
-}
 Command add_continue_command_placeholder(CLI::App& app) {
   return placeholder(app, "continue", "trace the solution's branch in one parameter");
 }

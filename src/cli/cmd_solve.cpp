@@ -38,14 +38,6 @@ struct SolveRun {
   std::map<std::string, Decimal> unknowns;  ///< every digit, to start a run at a higher precision
 };
 
-double fewest_digits(const SolveDigits& d) {
-  double fewest = d.evaluable ? 1e9 : 0;
-  for (double u : d.unknowns) fewest = std::min(fewest, u);
-  for (const SolveDigits::End& end : {d.left, d.right})
-    for (double v : {end.position, end.d1, end.d2, end.force, end.moment}) fewest = std::min(fewest, v);
-  return fewest;
-}
-
 SolveRun solve_at(const ProblemSpec& spec, const SolveOptions& solve_options, int bits, int samples) {
   return with_scalar_for_bits(bits, [&]<class T>() {
     const BoundaryProblem<T> problem(spec);
@@ -60,7 +52,7 @@ SolveRun solve_at(const ProblemSpec& spec, const SolveOptions& solve_options, in
     SolveRun run;
     run.result = io::solve_result_json(problem, summary, digits, bits, samples);
     run.exit_status = summary.status == SolveStatus::Converged ? int{kExitSuccess} : int{kExitNotConverged};
-    run.fewest_digits = fewest_digits(digits);
+    run.fewest_digits = digits.fewest();
     std::ostringstream text;
     text << to_string(summary.kind) << " at " << bits << " bits: " << summary.BriefReport() << '\n';
     for (std::size_t i = 0; i < summary.unknowns.size(); ++i) {

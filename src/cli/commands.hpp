@@ -23,9 +23,9 @@ Command add_eval_command(CLI::App& app);
 Command add_bench_command(CLI::App& app);
 Command add_solve_command(CLI::App& app);
 Command add_paper_command(CLI::App& app);
+Command add_precision_command(CLI::App& app);
 /// Commands whose implementation has not landed: they print "not implemented yet" and exit 2.
 Command add_basin_command_placeholder(CLI::App& app);
-Command add_precision_command_placeholder(CLI::App& app);
 Command add_continue_command_placeholder(CLI::App& app);
 Command add_scene_command_placeholder(CLI::App& app);
 

@@ -11,7 +11,22 @@
 
 namespace kirchhoff::plot {
 
-void plot_curves(const std::vector<Curve>& curves, const PlotOptions& options, const std::string& file) {
+namespace {
+
+/// v as drawn on an axis: log10(v) on a logarithmic axis (NaN for v <= 0, which is left out).
+double on_axis(double v, bool logarithmic) {
+  if (!logarithmic) return v;
+  return v > 0 ? std::log10(v) : std::numeric_limits<double>::quiet_NaN();
+}
+
+}  // namespace
+
+void plot_curves(const std::vector<Curve>& input, const PlotOptions& options, const std::string& file) {
+  std::vector<Curve> curves = input;
+  for (Curve& c : curves) {
+    for (double& v : c.x) v = on_axis(v, options.log_x);
+    for (double& v : c.y) v = on_axis(v, options.log_y);
+  }
   double xmin = std::numeric_limits<double>::infinity(), xmax = -xmin, ymin = xmin, ymax = -xmin;
   for (const Curve& c : curves) {
     for (double v : c.x)
@@ -39,7 +54,7 @@ void plot_curves(const std::vector<Curve>& curves, const PlotOptions& options, c
   plinit();
   plscol0(15, 0, 0, 0);  // colour 15 (axes, text) black on the white background
   plcol0(15);
-  plenv(xmin, xmax, ymin, ymax, options.equal_aspect ? 1 : 0, 0);
+  plenv(xmin, xmax, ymin, ymax, options.equal_aspect ? 1 : 0, (options.log_x ? 10 : 0) + (options.log_y ? 20 : 0));
   pllab(options.x_label.c_str(), options.y_label.c_str(), options.title.c_str());
 
   static const PLINT colors[] = {1, 3, 9, 8, 4, 10, 12, 13};  // red, green, blue, brown, ...
@@ -54,8 +69,12 @@ void plot_curves(const std::vector<Curve>& curves, const PlotOptions& options, c
     text[i] = curves[i].label.c_str();
     plcol0(col);
     plwidth(2.0);
-    std::vector<PLFLT> x(curves[i].x.begin(), curves[i].x.end()), y(curves[i].y.begin(), curves[i].y.end());
-    plline(static_cast<PLINT>(std::min(x.size(), y.size())), x.data(), y.data());
+    std::vector<PLFLT> x, y;  // the finite points (a left-out point does not break the line)
+    for (std::size_t k = 0; k < std::min(curves[i].x.size(), curves[i].y.size()); ++k)
+      if (std::isfinite(curves[i].x[k]) && std::isfinite(curves[i].y[k]))
+        x.push_back(curves[i].x[k]), y.push_back(curves[i].y[k]);
+    plline(static_cast<PLINT>(x.size()), x.data(), y.data());
+    if (curves[i].symbol >= 0) plpoin(static_cast<PLINT>(x.size()), x.data(), y.data(), curves[i].symbol);
   }
   plwidth(1.0);
   if (n > 0) {

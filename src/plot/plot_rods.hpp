@@ -10,6 +10,7 @@ namespace kirchhoff::plot {
 struct Curve {
   std::vector<double> x, y;
   std::string label;  ///< legend entry
+  int symbol = -1;    ///< PLplot plpoin symbol code drawn at every point as well (-1: the line only)
 };
 
 struct PlotOptions {
@@ -17,6 +18,8 @@ struct PlotOptions {
   std::string x_label, y_label;
   int width = 800, height = 600;  ///< pixels
   bool equal_aspect = true;       ///< the same scale on both axes (true shapes)
+  /// Logarithmic axes: the values (> 0; others are left out) are drawn as log10 with decade labels.
+  bool log_x = false, log_y = false;
 };
 
 /// Draws the curves with a legend into `file` (PNG). Throws std::runtime_error if PLplot fails.
