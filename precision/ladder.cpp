@@ -98,24 +98,28 @@ std::vector<HardCase> paper_branch(const std::vector<double>& lengths) {
 
 namespace {
 
-/// A clamped-loaded problem whose solution is the closed-form rod (b, F, Mz, M3, P, z0) of length
-/// L with alpha0 = gamma0 = 0, in the global frame XYZ (Z along the force): the left clamp is the
-/// rod's frame at s = 0, the right end's load its force F e_Z and moment M(L). Data at 320 bits.
+/// A clamped-loaded problem whose solution is the rod (b, F, Mz, M3, P, z0) of length L with
+/// alpha0 = gamma0 = 0, in the global frame XYZ (Z along the force): the left clamp is the
+/// closed form's frame at s = 0, the right end's load its force F e_Z and the moment M(L) of the
+/// Taylor integration (ivp.hpp, independent of the closed form) from that state. Data at 320 bits.
 HardCase rod_case(const std::string& name, const std::string& description, const std::array<const char*, 6>& rod,
                   const char* length) {
   MpfrPrecisionGuard precision(320);
   const auto number = [](const Mpfr& v) { return Decimal(to_decimal_string(v), to_double(v)); };
   const auto vector = [&](const Vec3<Mpfr>& v) { return Decimal3{number(v[0]), number(v[1]), number(v[2])}; };
   RodParameters<Mpfr> p{Mpfr(rod[0]), Mpfr(rod[1]), Mpfr(rod[2]), Mpfr(rod[3]), Mpfr(rod[4]), Mpfr(rod[5])};
-  const ClosedFormRod<Mpfr> closed_form(p);
-  const RodState<Mpfr> left = closed_form.state(Mpfr(0)), right = closed_form.state(Mpfr(length));
+  const RodState<Mpfr> left = ClosedFormRod<Mpfr>(p).state(Mpfr(0));
+  const Vec3<Mpfr> force(Mpfr(0), Mpfr(0), p.F);
+  TaylorIvp<Mpfr> ivp(force, p.twist_ratio);
+  const RodIvpState<Mpfr> right =
+      ivp.integrate({Vec3<Mpfr>::Zero(), left.d1, left.d2, left.d3, left.M}, {Mpfr(length)}).back();
   HardCase c;
   c.name = name;
   c.description = description;
   c.spec.rod.length = number(Mpfr(length));
   c.spec.rod.twist_ratio = number(p.twist_ratio);
   c.spec.left = {vector(Vec3<Mpfr>::Zero()), vector(left.d1), vector(left.d2)};
-  c.spec.right = LoadedEnd<Decimal>{vector(Vec3<Mpfr>(Mpfr(0), Mpfr(0), p.F)), vector(right.M)};
+  c.spec.right = LoadedEnd<Decimal>{vector(force), vector(right.M)};
   // 0.1 % away from the solution (P = 0: by 1e-3).
   const Mpfr M3_start = p.M3 * Mpfr("1.001"), P_start = p.P == 0 ? Mpfr("0.001") : Mpfr(p.P * Mpfr("1.001"));
   c.spec.start = {{"M3", number(M3_start)}, {"P", number(P_start)}};
