@@ -101,10 +101,10 @@ namespace {
 /// A clamped-loaded problem whose solution is the rod (b, F, Mz, M3, P, z0) of length L with
 /// alpha0 = gamma0 = 0, in the global frame XYZ (Z along the force): the left clamp is the
 /// closed form's frame at s = 0, the right end's load its force F e_Z and the moment M(L) of the
-/// Taylor integration (ivp.hpp, independent of the closed form) from that state. Data at 320 bits.
+/// Taylor integration (ivp.hpp, independent of the closed form) from that state. Data at 256 bits.
 HardCase rod_case(const std::string& name, const std::string& description, const std::array<const char*, 6>& rod,
                   const char* length) {
-  MpfrPrecisionGuard precision(320);
+  MpfrPrecisionGuard precision(256);
   const auto number = [](const Mpfr& v) { return Decimal(to_decimal_string(v), to_double(v)); };
   const auto vector = [&](const Vec3<Mpfr>& v) { return Decimal3{number(v[0]), number(v[1]), number(v[2])}; };
   RodParameters<Mpfr> p{Mpfr(rod[0]), Mpfr(rod[1]), Mpfr(rod[2]), Mpfr(rod[3]), Mpfr(rod[4]), Mpfr(rod[5])};

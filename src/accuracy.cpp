@@ -21,11 +21,11 @@ SolveDigits solve_digits(const BoundaryProblem<T>& problem, const std::vector<T>
   Eigen::Matrix<Mpfr, Eigen::Dynamic, Eigen::Dynamic> J;
   int evaluations = 0;
   // The correction needs J to a few digits only, but near the separatrix r turns on a scale of
-  // 1/|J| (2e-10 in M3 at the paper's branch at L = 80), below the usual step eps^(1/3) at the
-  // reference precision of double (3e-9 at 85 bits), where that J is wrong by a factor 10 and the
-  // "corrected" root worse than x: the step eps^(1/2) (2e-13 at 85 bits, J to 1e-13).
+  // 1/|J| (5e-10 in M3 at the paper's branch at L = 80, 1.4e-12 at L = 100), below the usual step
+  // eps^(1/3) at the reference precision of double (3e-9 at 85 bits), where that J is wrong by a
+  // factor 10 and the "corrected" root worse than x: the step eps^(2/3) (1e-17 at 85 bits).
   if (!detail::try_residual(reference, xr, r) ||
-      !detail::jacobian(reference, xr, J, evaluations, detail::DifferenceStep::SquareRootEpsilon))
+      !detail::jacobian(reference, xr, J, evaluations, detail::DifferenceStep::TwoThirdsPowerEpsilon))
     return digits;
   digits.evaluable = true;
 

@@ -301,7 +301,7 @@ std::vector<T> newton_polish(const Residual& residual, int m, std::vector<T> x, 
       break;
     }
     MatrixT<T> J;
-    if (!detail::jacobian_of(residual, m, x, J, evals)) {
+    if (!detail::jacobian_of(residual, m, x, J, evals, detail::DifferenceStep::TwoThirdsPowerEpsilon)) {
       stage.message = "Jacobian not evaluable";
       break;
     }

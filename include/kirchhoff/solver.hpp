@@ -5,7 +5,9 @@
 ///   ceres    Levenberg-Marquardt on the residual vector with exact derivatives (ceres::Jet
 ///            through the templated closed form), always in double;
 ///   polish   Newton (minimum-norm Gauss-Newton steps) at the working precision, with a
-///            central-difference Jacobian in that precision, until the residual stops falling.
+///            central-difference Jacobian in that precision (step eps^(2/3): J to eps^(1/3), enough
+///            for Newton, and valid where r turns on a scale far below eps^(1/3), as near the
+///            separatrix), until the residual stops falling.
 /// Options and termination reasons: solve_options.hpp. A SolveSummary (Ceres style) reports every
 /// stage with its termination; `Converged` is never set for a residual norm above the tolerance.
 
@@ -132,9 +134,10 @@ bool try_residual(const BoundaryProblem<T>& problem, const std::vector<T>& x, st
 
 /// The relative step of a central-difference Jacobian.
 enum class DifferenceStep {
-  CubeRootEpsilon,    ///< eps^(1/3): error O(eps^(2/3)) where r is smooth on the scale of |x|
-  SquareRootEpsilon,  ///< eps^(1/2): error O(eps^(1/2)), and r need only be smooth on that scale
-                      ///< (near the separatrix r turns on a scale of 1/|J|, far below eps^(1/3))
+  CubeRootEpsilon,        ///< eps^(1/3): error O(eps^(2/3)) where r is smooth on the scale of |x|
+  TwoThirdsPowerEpsilon,  ///< eps^(2/3): error O(eps^(1/3)) (rounding), and r need only be smooth on
+                          ///< that scale: near the separatrix r turns on a scale of 1/|J| (1.4e-12
+                          ///< at the paper's branch at L = 100), below eps^(1/3) up to ~120 bits
 };
 
 /// Central-difference Jacobian in T of any residual `residual(x, r)` (false where it cannot be
@@ -145,11 +148,10 @@ bool jacobian_of(const Residual& residual, int m, const std::vector<T>& x,
                  DifferenceStep step = DifferenceStep::CubeRootEpsilon) {
   using std::abs;
   using std::cbrt;
-  using std::sqrt;
   const int n = static_cast<int>(x.size());
   J.resize(m, n);
   const T h0 = step == DifferenceStep::CubeRootEpsilon ? T(cbrt(ScalarTraits<T>::epsilon()))
-                                                      : T(sqrt(ScalarTraits<T>::epsilon()));
+                                                      : T(cbrt(ScalarTraits<T>::epsilon() * ScalarTraits<T>::epsilon()));
   std::vector<T> xp = x, rp, rm;
   for (int j = 0; j < n; ++j) {
     const T h = h0 * std::max<T>(T(1), abs(x[j]));
