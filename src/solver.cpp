@@ -295,13 +295,18 @@ std::vector<T> newton_polish(const Residual& residual, int m, std::vector<T> x, 
   }
   T current = norm(r);
   stage.message = "residual stopped decreasing";
+  // The Jacobian's step: eps^(1/3), accurate where r is smooth on that scale and robust to a noisy
+  // r (a Taylor-integrated state in double); where a step along it does not lower |r|, eps^(2/3)
+  // from then on (near the separatrix r turns on a scale 1/|J| below eps^(1/3): 1.4e-12 at the
+  // paper's branch at L = 100, where 113 bits did not converge with eps^(1/3) alone).
+  detail::DifferenceStep difference_step = detail::DifferenceStep::CubeRootEpsilon;
   for (int iteration = 0; iteration < o.max_iterations && evals < options.max_evaluations; ++iteration) {
     if (current == 0) {
       stage.message = "residual exactly zero";
       break;
     }
     MatrixT<T> J;
-    if (!detail::jacobian_of(residual, m, x, J, evals, detail::DifferenceStep::TwoThirdsPowerEpsilon)) {
+    if (!detail::jacobian_of(residual, m, x, J, evals, difference_step)) {
       stage.message = "Jacobian not evaluable";
       break;
     }
@@ -338,7 +343,10 @@ std::vector<T> newton_polish(const Residual& residual, int m, std::vector<T> x, 
         break;
       }
     }
-    if (!improved) break;
+    if (!improved) {
+      if (difference_step == detail::DifferenceStep::TwoThirdsPowerEpsilon) break;
+      difference_step = detail::DifferenceStep::TwoThirdsPowerEpsilon;
+    }
   }
   if (evals >= options.max_evaluations) stage.message = "maximum evaluations";
   stage.evaluations = evals;
@@ -474,6 +482,19 @@ struct ShootingResidual {
   }
 };
 
+/// A summary before its stages run: the problem's kind and unknowns, the start, the tolerance.
+template <class T>
+SolveSummary<T> summary_before_stages(const BoundaryProblem<T>& problem, const std::vector<T>& start,
+                                      const SolveOptions& options) {
+  SolveSummary<T> out;
+  out.kind = problem.kind();
+  out.precision_bits = ScalarTraits<T>::bits();
+  out.unknown_names = problem.unknown_names();
+  out.start = start;
+  out.tolerance = options.tolerance;
+  return out;
+}
+
 /// The residual by the Taylor integration from the left end at the working precision of T.
 template <class T>
 struct TaylorShootingResidual {
@@ -500,12 +521,7 @@ SolveSummary<T> solve_by_taylor_shooting(const BoundaryProblem<T>& problem, cons
     if (options.stages[k] != Stage::Polish)
       throw InvalidInput("solver.stages[" + std::to_string(k) + "]", "Taylor shooting runs the polish stage only");
   const auto t0 = Clock::now();
-  SolveSummary<T> out;
-  out.kind = problem.kind();
-  out.precision_bits = ScalarTraits<T>::bits();
-  out.unknown_names = problem.unknown_names();
-  out.start = start;
-  out.tolerance = options.tolerance;
+  SolveSummary<T> out = summary_before_stages(problem, start, options);
   const TaylorShootingResidual<T> shot{&problem};
   const auto cost = [&](const std::vector<T>& y) {
     std::vector<T> r;
@@ -572,12 +588,7 @@ SolveSummary<T> solve(const BoundaryProblem<T>& problem, const BoundaryProblem<d
                       const std::vector<T>& start, const SolveOptions& options) {
   options.validate();
   const auto t0 = Clock::now();
-  SolveSummary<T> out;
-  out.kind = problem.kind();
-  out.precision_bits = ScalarTraits<T>::bits();
-  out.unknown_names = problem.unknown_names();
-  out.start = start;
-  out.tolerance = options.tolerance;
+  SolveSummary<T> out = summary_before_stages(problem, start, options);
   if (static_cast<int>(start.size()) != problem.num_unknowns())
     throw InvalidInput("start", "needs one value per unknown");
   std::vector<T> x = start;

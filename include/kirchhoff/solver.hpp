@@ -5,9 +5,9 @@
 ///   ceres    Levenberg-Marquardt on the residual vector with exact derivatives (ceres::Jet
 ///            through the templated closed form), always in double;
 ///   polish   Newton (minimum-norm Gauss-Newton steps) at the working precision, with a
-///            central-difference Jacobian in that precision (step eps^(2/3): J to eps^(1/3), enough
-///            for Newton, and valid where r turns on a scale far below eps^(1/3), as near the
-///            separatrix), until the residual stops falling.
+///            central-difference Jacobian in that precision (step eps^(1/3); eps^(2/3) once a step
+///            along it fails, for r that turns on a scale below eps^(1/3), as near the separatrix),
+///            until the residual stops falling.
 /// Options and termination reasons: solve_options.hpp. A SolveSummary (Ceres style) reports every
 /// stage with its termination; `Converged` is never set for a residual norm above the tolerance.
 
