@@ -69,7 +69,7 @@ struct StudyOptions {
   /// rk8pd baseline: relative = absolute tolerance of each run; empty: none.
   std::vector<double> rk8pd_tolerances{1e-6, 1e-8, 1e-10, 1e-12, 1e-14};
   /// Taylor-shooting baseline precisions (Newton at each from the rk8pd 1e-14 result); empty: none.
-  /// It costs ~1 s at 128 bits, ~6 s at 256, ~45 s at 512 on the L = 10 problem.
+  /// It costs ~1 s at 128 bits, ~7 s at 256, ~30-70 s at 512 on the L = 10 problem (shared machine).
   std::vector<int> taylor_bits{128, 256};
   bool sensitivity = true;
 };
