@@ -39,6 +39,7 @@ set(KIRCHHOFF_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wno-psabi -Wno-restrict
 add_subdirectory(src)
 if(KIRCHHOFF_BUILD_CLI)
   add_subdirectory(ensembles)
+  add_subdirectory(precision)
 endif()
 if(KIRCHHOFF_BUILD_TESTS)
   enable_testing()

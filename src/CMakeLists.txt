@@ -64,6 +64,7 @@ if(KIRCHHOFF_BUILD_CLI)
     cli/cmd_solve.cpp
     cli/cmd_bench.cpp
     cli/cmd_placeholders.cpp
+    cli/cmd_precision.cpp
     cli/cmd_paper.cpp
     cli/cmd_basin.cpp
     cli/cmd_scene.cpp
@@ -71,8 +72,8 @@ if(KIRCHHOFF_BUILD_CLI)
   set_target_properties(kirchhoff_cli PROPERTIES OUTPUT_NAME kirchhoff
                         RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
   # Ceres::ceres: main() quiets Ceres's glog logging.
-  target_link_libraries(kirchhoff_cli PRIVATE kirchhoff_io kirchhoff_bench_cases kirchhoff_ensembles kirchhoff_plot
-                        kirchhoff::binary128 Ceres::ceres CLI11::CLI11)
+  target_link_libraries(kirchhoff_cli PRIVATE kirchhoff_io kirchhoff_precision kirchhoff_bench_cases kirchhoff_ensembles
+                        kirchhoff_plot kirchhoff::binary128 Ceres::ceres CLI11::CLI11)
   target_compile_options(kirchhoff_cli PRIVATE ${KIRCHHOFF_WARNINGS})
   # The installed program finds the installed library from its own directory, in any prefix.
   file(RELATIVE_PATH bin_to_lib /${CMAKE_INSTALL_BINDIR} /${CMAKE_INSTALL_LIBDIR})

@@ -352,9 +352,11 @@ std::vector<double> continuation_stage(const BoundaryProblem<double>& problem, s
                                        const SolveOptions& options, StageSummary& stage) {
   const ContinuationOptions& o = options.continuation;
   std::vector<double> r;
-  if (detail::try_residual(problem, x, r) && std::sqrt(2 * detail::half_squared_norm(r)) <= options.tolerance) {
+  // Already at a root as far as double tells (a polish at a higher precision finishes it): stay.
+  if (detail::try_residual(problem, x, r) &&
+      std::sqrt(2 * detail::half_squared_norm(r)) <= std::max(o.corrector_tolerance, options.tolerance)) {
     stage.termination = Termination::Converged;
-    stage.message = "already within the tolerance: nothing to continue";
+    stage.message = "already at a root (|r| <= corrector_tolerance in double): nothing to continue";
     return x;
   }
   const Problem<double>& given = problem.problem();
@@ -453,27 +455,34 @@ double gradient_norm(const MatrixT<T>& J, const std::vector<T>& r) {
   return std::sqrt(sum);
 }
 
-template <class T>
-std::vector<T> newton_polish(const BoundaryProblem<T>& problem, std::vector<T> x, const SolveOptions& options,
+/// Newton at the working precision on any residual `residual(x, r)` with m entries (false where
+/// it cannot be evaluated): the closed form's (solve) and the Taylor shooting's.
+template <class T, class Residual>
+std::vector<T> newton_polish(const Residual& residual, int m, std::vector<T> x, const SolveOptions& options,
                              StageSummary& stage) {
   using std::abs;
   const PolishOptions& o = options.polish;
   std::vector<T> r;
   int evals = 1;
-  if (!detail::try_residual(problem, x, r)) {
+  if (!residual(x, r)) {
     stage.message = "residual not evaluable at the start";
     stage.evaluations = evals;
     return x;
   }
   T current = norm(r);
   stage.message = "residual stopped decreasing";
+  // The Jacobian's step: eps^(1/3), accurate where r is smooth on that scale and robust to a noisy
+  // r (a Taylor-integrated state in double); where a step along it does not lower |r|, eps^(2/3)
+  // from then on (near the separatrix r turns on a scale 1/|J| below eps^(1/3): 1.4e-12 at the
+  // paper's branch at L = 100, where 113 bits did not converge with eps^(1/3) alone).
+  detail::DifferenceStep difference_step = detail::DifferenceStep::CubeRootEpsilon;
   for (int iteration = 0; iteration < o.max_iterations && evals < options.max_evaluations; ++iteration) {
     if (current == 0) {
       stage.message = "residual exactly zero";
       break;
     }
     MatrixT<T> J;
-    if (!detail::jacobian(problem, x, J, evals)) {
+    if (!detail::jacobian_of(residual, m, x, J, evals, difference_step)) {
       stage.message = "Jacobian not evaluable";
       break;
     }
@@ -500,7 +509,7 @@ std::vector<T> newton_polish(const BoundaryProblem<T>& problem, std::vector<T> x
       for (std::size_t j = 0; j < x.size(); ++j) trial[j] -= t * dx[j];
       std::vector<T> rt;
       ++evals;
-      if (!detail::try_residual(problem, trial, rt)) continue;
+      if (!residual(trial, rt)) continue;
       const T trial_norm = norm(rt);
       if (trial_norm < current) {
         x = trial;
@@ -510,7 +519,10 @@ std::vector<T> newton_polish(const BoundaryProblem<T>& problem, std::vector<T> x
         break;
       }
     }
-    if (!improved) break;
+    if (!improved) {
+      if (difference_step == detail::DifferenceStep::TwoThirdsPowerEpsilon) break;
+      difference_step = detail::DifferenceStep::TwoThirdsPowerEpsilon;
+    }
   }
   if (evals >= options.max_evaluations) stage.message = "maximum evaluations";
   stage.evaluations = evals;
@@ -645,6 +657,35 @@ struct ShootingResidual {
   }
 };
 
+/// A summary before its stages run: the problem's kind and unknowns, the start, the tolerance.
+template <class T>
+SolveSummary<T> summary_before_stages(const BoundaryProblem<T>& problem, const std::vector<T>& start,
+                                      const SolveOptions& options) {
+  SolveSummary<T> out;
+  out.kind = problem.kind();
+  out.precision_bits = ScalarTraits<T>::bits();
+  out.unknown_names = problem.unknown_names();
+  out.start = start;
+  out.tolerance = options.tolerance;
+  return out;
+}
+
+/// The residual by the Taylor integration from the left end at the working precision of T.
+template <class T>
+struct TaylorShootingResidual {
+  const BoundaryProblem<T>* problem;
+  bool operator()(const std::vector<T>& x, std::vector<T>& r) const {
+    r.assign(problem->num_residuals(), T(0));
+    return detail::evaluates(
+        [&](T* out) {
+          TaylorIvp<T> ivp(problem->force(x), problem->twist_ratio());
+          const auto end = ivp.integrate(problem->initial_state(x), {problem->length()});
+          problem->template end_residual<T>(end.back(), out);
+        },
+        r.data(), problem->num_residuals());
+  }
+};
+
 }  // namespace
 
 std::vector<double> shooting_residual(const BoundaryProblem<double>& problem, const std::vector<double>& x,
@@ -654,6 +695,37 @@ std::vector<double> shooting_residual(const BoundaryProblem<double>& problem, co
   std::vector<double> r(static_cast<std::size_t>(problem.num_residuals()));
   problem.end_residual<double>(end.back(), r.data());
   return r;
+}
+
+template <class T>
+SolveSummary<T> solve_by_taylor_shooting(const BoundaryProblem<T>& problem, const std::vector<T>& start,
+                                         const SolveOptions& options) {
+  options.validate();
+  for (std::size_t k = 0; k < options.stages.size(); ++k)
+    if (options.stages[k] != Stage::Polish)
+      throw InvalidInput("solver.stages[" + std::to_string(k) + "]", "Taylor shooting runs the polish stage only");
+  const auto t0 = Clock::now();
+  SolveSummary<T> out = summary_before_stages(problem, start, options);
+  const TaylorShootingResidual<T> shot{&problem};
+  const auto cost = [&](const std::vector<T>& y) {
+    std::vector<T> r;
+    return shot(y, r) ? detail::half_squared_norm(r) : T(std::numeric_limits<double>::infinity());
+  };
+  std::vector<T> x = start;
+  out.initial_cost = cost(x);
+  if (!options.stages.empty())
+    out.stages.push_back(run_stage(Stage::Polish, x, cost, options, [&](StageSummary& stage) {
+      return newton_polish(shot, problem.num_residuals(), x, options, stage);
+    }));
+  out.unknowns = x;
+  std::vector<T> r;
+  const bool ok = shot(x, r);
+  int evaluations = 0;
+  finish_summary(out, ok, r, problem.num_unknowns(), options, [&](MatrixT<T>& J) {
+    return detail::jacobian_of(shot, problem.num_residuals(), x, J, evaluations);
+  });
+  out.seconds = seconds_since(t0);
+  return out;
 }
 
 SolveSummary<double> solve_by_shooting(const BoundaryProblem<double>& problem, const std::vector<double>& start,
@@ -700,12 +772,7 @@ SolveSummary<T> solve(const BoundaryProblem<T>& problem, const BoundaryProblem<d
                       const std::vector<T>& start, const SolveOptions& options) {
   options.validate();
   const auto t0 = Clock::now();
-  SolveSummary<T> out;
-  out.kind = problem.kind();
-  out.precision_bits = ScalarTraits<T>::bits();
-  out.unknown_names = problem.unknown_names();
-  out.start = start;
-  out.tolerance = options.tolerance;
+  SolveSummary<T> out = summary_before_stages(problem, start, options);
   if (static_cast<int>(start.size()) != problem.num_unknowns())
     throw InvalidInput("start", "needs one value per unknown");
   std::vector<T> x = start;
@@ -743,7 +810,10 @@ SolveSummary<T> solve(const BoundaryProblem<T>& problem, const BoundaryProblem<d
           } else {
             return convert<T>(ceres_refine(problem_double, to_doubles(x), options, stage));
           }
-        case Stage::Polish: return newton_polish(problem, x, options, stage);
+        case Stage::Polish:
+          return newton_polish(
+              [&](const std::vector<T>& y, std::vector<T>& r) { return detail::try_residual(problem, y, r); },
+              problem.num_residuals(), x, options, stage);
         case Stage::Continuation:
           if constexpr (std::is_same_v<T, double>) {
             return continuation_stage(problem_double, x, options, stage);
@@ -776,7 +846,9 @@ SolveSummary<T> solve(const ProblemSpec& spec, const SolveOptions& options) {
   template struct SolveSummary<T>;                                                                   \
   template SolveSummary<T> solve<T>(const ProblemSpec&, const SolveOptions&);                        \
   template SolveSummary<T> solve<T>(const BoundaryProblem<T>&, const BoundaryProblem<double>&,       \
-                                    const std::vector<T>&, const SolveOptions&);
+                                    const std::vector<T>&, const SolveOptions&);                     \
+  template SolveSummary<T> solve_by_taylor_shooting<T>(const BoundaryProblem<T>&, const std::vector<T>&,  \
+                                                       const SolveOptions&);
 KIRCHHOFF_INSTANTIATE_SOLVE(double)
 KIRCHHOFF_INSTANTIATE_SOLVE(long double)
 KIRCHHOFF_INSTANTIATE_SOLVE(Binary128)

@@ -14,8 +14,9 @@ enum class Stage {
   Simplex,  ///< Nelder-Mead on the cost |r|^2/2 (GSL nmsimplex2 in double before a derivative stage)
   Ceres,    ///< Levenberg-Marquardt on r with exact (Jet) derivatives, in double
   Polish,   ///< Newton (minimum-norm Gauss-Newton) at the working precision
-  /// Homotopy from an easy problem to the given one, run only when the unknowns do not yet meet
-  /// the tolerance (a fallback: a converged result is never moved): clamped-loaded and
+  /// Homotopy from an easy problem to the given one, run only where the unknowns are not yet at a
+  /// root (|r| in double above max(tolerance, continuation.corrector_tolerance): a fallback that
+  /// never moves a converged result, nor one a later polish finishes at a higher precision): clamped-loaded and
   /// clamped-position from a short rod (length, and chord), clamped-pinned and clamped-clamped
   /// from the straight rod (right end); in
   /// double, secant predictor and Levenberg-Marquardt corrector with step control.

@@ -22,9 +22,6 @@ Command placeholder(CLI::App& app, const std::string& name, const std::string& d
 
 }  // namespace
 
-Command add_precision_command_placeholder(CLI::App& app) {
-  return placeholder(app, "precision", "speed against error over working precisions");
-}
 Command add_continue_command_placeholder(CLI::App& app) {
   return placeholder(app, "continue", "trace the solution's branch in one parameter");
 }

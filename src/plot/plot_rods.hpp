@@ -12,6 +12,7 @@ struct Curve {
   std::string label;  ///< legend entry
   int colour = 0;     ///< PLplot cmap0 index; 0 = the next of the plot's cycle
   int style = 1;      ///< PLplot line style 1 (solid) to 8
+  int symbol = -1;    ///< PLplot plpoin symbol code drawn at every point as well (-1: the line only)
 };
 
 struct PlotOptions {
@@ -20,6 +21,8 @@ struct PlotOptions {
   int width = 800, height = 600;  ///< pixels
   bool equal_aspect = true;       ///< the same scale on both axes (true shapes)
   bool legend_outside = false;    ///< the legend right of the plot (for many curves) instead of inside it
+  /// Logarithmic axes: the values (> 0; others are left out) are drawn as log10 with decade labels.
+  bool log_x = false, log_y = false;
 };
 
 /// Draws the curves with a legend into `file` (PNG). Throws std::runtime_error if PLplot fails.
