@@ -214,6 +214,10 @@ std::string to_string(TaskState state) {
   return "not-run";
 }
 
+void remove_journal(const std::string& journal) {
+  for (const auto& file : journal_files(journal)) std::filesystem::remove(file);
+}
+
 MpiSession::MpiSession([[maybe_unused]] int& argc, [[maybe_unused]] char**& argv) {
 #ifdef KIRCHHOFF_HAVE_MPI
   // Only under a launcher: a plain run must not pay for (or depend on) a singleton MPI start.
@@ -281,8 +285,7 @@ std::vector<TaskRecord> run(std::size_t n, const Task& task, const RunnerOptions
   // The journal: read back what a previous run finished, then append to this rank's file.
   std::ofstream journal;
   if (!options.journal.empty()) {
-    if (!options.resume && rank == 0)
-      for (const auto& file : journal_files(options.journal)) std::filesystem::remove(file);
+    if (!options.resume && rank == 0) remove_journal(options.journal);
     mpi_barrier();
     if (options.resume) {
       std::vector<TaskRecord> finished;

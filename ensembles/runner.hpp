@@ -53,6 +53,9 @@ using Task = std::function<std::string(std::size_t index)>;
 /// Throws std::runtime_error when the journal cannot be written.
 std::vector<TaskRecord> run(std::size_t n, const Task& task, const RunnerOptions& options);
 
+/// Removes every rank's file of `journal` (once the outputs it served are complete).
+void remove_journal(const std::string& journal);
+
 /// MPI: initialised by MpiSession when the program was started by mpirun (otherwise, and in
 /// builds without MPI, there is one rank and no MPI call is made).
 class MpiSession {

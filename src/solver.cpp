@@ -13,7 +13,6 @@
 #include <ceres/ceres.h>
 
 #include <array>
-#include <optional>
 #include <tuple>
 #include <cstdio>
 #include <functional>
@@ -295,13 +294,13 @@ std::vector<double> ceres_refine(const BoundaryProblem<double>& problem, std::ve
 /// length t L under the same loads; clamped-position, length and chord t times theirs under the
 /// same tension; clamped-pinned and clamped-clamped, the right end moved from where the straight
 /// rod ends (t = 0) to the given one: position along the line, frame by slerp.
-std::optional<Problem<double>> homotopy_problem(const Problem<double>& given, double t) {
+Problem<double> homotopy_problem(const Problem<double>& given, double t) {
   Problem<double> p = given;
   const Vec3<double> d1 = given.left.d1.normalized(), d2 = given.left.d2.normalized(), d3 = d1.cross(d2);
   const Vec3<double> straight_end = given.left.position + given.rod.length * d3;
   const auto move_position = [&](Vec3<double>& position) { position = straight_end + t * (position - straight_end); };
   return std::visit(
-      [&](auto& end) -> std::optional<Problem<double>> {
+      [&](auto& end) -> Problem<double> {
         using End = std::decay_t<decltype(end)>;
         if constexpr (std::is_same_v<End, LoadedEnd<double>>) {
           p.rod.length = t * given.rod.length;
@@ -314,7 +313,8 @@ std::optional<Problem<double>> homotopy_problem(const Problem<double>& given, do
         } else if constexpr (std::is_same_v<End, PinnedEnd<double>>) {
           move_position(end.position);
           return p;
-        } else if constexpr (std::is_same_v<End, ClampedEnd<double>>) {
+        } else {
+          static_assert(std::is_same_v<End, ClampedEnd<double>>, "a kind without a homotopy");
           move_position(end.position);
           Eigen::Matrix3d left, right;
           left << d1, d2, d3;
@@ -325,8 +325,6 @@ std::optional<Problem<double>> homotopy_problem(const Problem<double>& given, do
           const Eigen::Matrix3d frame = q.toRotationMatrix();
           end.d1 = frame.col(0), end.d2 = frame.col(1);
           return p;
-        } else {
-          return std::nullopt;
         }
       },
       p.right);
@@ -361,17 +359,13 @@ std::vector<double> continuation_stage(const BoundaryProblem<double>& problem, s
   }
   const Problem<double>& given = problem.problem();
   const bool in_length = given.kind() == ProblemKind::ClampedLoaded || given.kind() == ProblemKind::ClampedPosition;
-  if (!homotopy_problem(given, 1.0)) {
-    stage.message = "no homotopy for " + to_string(given.kind()) + "; unknowns unchanged";
-    return x;
-  }
   const double corrector_tolerance = std::max(o.corrector_tolerance, options.tolerance);
   int evaluations = 0;
   double t = in_length ? o.initial_fraction : 0.0;
   std::vector<double> at_t(x.size(), 0.0);  // the straight rod's unknowns
   if (in_length) {
     bool ok = false;
-    const Problem<double> first = *homotopy_problem(given, t);
+    const Problem<double> first = homotopy_problem(given, t);
     std::tie(at_t, ok) = correct(first, x, options, corrector_tolerance, evaluations);
     if (!ok) {  // from the short rod's own start (the kind's default), by the local stages
       const BoundaryProblem<double> short_rod(first);
@@ -400,7 +394,7 @@ std::vector<double> continuation_stage(const BoundaryProblem<double>& problem, s
     if (!previous.empty())
       for (std::size_t j = 0; j < x.size(); ++j)
         predicted[j] += (at_t[j] - previous[j]) * (t_next - t) / (t - t_previous);
-    auto [corrected, ok] = correct(*homotopy_problem(given, t_next), predicted, options,
+    auto [corrected, ok] = correct(homotopy_problem(given, t_next), predicted, options,
                                    t_next == 1.0 ? options.tolerance : corrector_tolerance, evaluations);
     if (!ok && t_next == 1.0) {  // the given problem may not reach its tolerance in double
       std::vector<double> r1;

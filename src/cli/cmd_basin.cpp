@@ -126,8 +126,7 @@ int run_basin(const BasinCommandOptions& command) {
     return kExitNotConverged;
   }
   // Complete: the journal has done its job.
-  for (const auto& entry : std::filesystem::directory_iterator(command.out))
-    if (entry.path().filename().string().rfind("starts.journal", 0) == 0) std::filesystem::remove(entry.path());
+  ensembles::remove_journal(options.runner.journal);
   std::cout << "  wrote " << command.out << "/{starts.csv, equilibria.json, basin.png, gallery.png}\n";
   return map.converged > 0 ? kExitSuccess : kExitNotConverged;
 }

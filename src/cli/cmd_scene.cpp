@@ -53,8 +53,7 @@ int run_scene(const SceneCommandOptions& command) {
     return kExitNotConverged;
   }
   // Complete: the journal has done its job.
-  for (const auto& entry : std::filesystem::directory_iterator(command.out))
-    if (entry.path().filename().string().rfind("rods.journal", 0) == 0) std::filesystem::remove(entry.path());
+  ensembles::remove_journal(runner.journal);
   std::cout << "  wrote " << command.out << "/{scene.vtp, scene.obj, rods.csv, report.json, scene.png}\n";
   return result.converged == static_cast<int>(n) ? kExitSuccess : kExitNotConverged;
 }
