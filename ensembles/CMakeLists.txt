@@ -1,8 +1,8 @@
 # The ensemble drivers (internal to the program): the runner (OpenMP threads, MPI ranks, journal),
-# basins of convergence, scenes of many rods.
+# basins of convergence, continuation of branches, scenes of many rods.
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(nlohmann_json 3 REQUIRED)
-add_library(kirchhoff_ensembles STATIC runner.cpp output_file.cpp basin.cpp scene.cpp)
+add_library(kirchhoff_ensembles STATIC runner.cpp output_file.cpp basin.cpp scene.cpp continuation.cpp)
 target_include_directories(kirchhoff_ensembles PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(kirchhoff_ensembles PUBLIC kirchhoff::kirchhoff kirchhoff::binary128 kirchhoff_io kirchhoff_plot nlohmann_json::nlohmann_json
                       OpenMP::OpenMP_CXX)

@@ -34,16 +34,10 @@ int unknown_index(const std::vector<std::string>& names, const std::string& name
 
 double finite_or_nan(double x) { return std::isfinite(x) ? x : std::numeric_limits<double>::quiet_NaN(); }
 
-std::vector<double> to_doubles(const std::vector<std::string>& decimals) {
+/// Decimal texts read back as doubles.
+std::vector<double> parse_doubles(const std::vector<std::string>& decimals) {
   std::vector<double> out;
   for (const std::string& d : decimals) out.push_back(std::stod(d));
-  return out;
-}
-
-template <class T>
-std::vector<double> to_doubles(const std::vector<T>& x) {
-  std::vector<double> out;
-  for (const T& v : x) out.push_back(to_double(v));
   return out;
 }
 
@@ -133,9 +127,9 @@ struct Group {
 
 /// The group of `unknowns` (added when new).
 Group& group_of(std::vector<Group>& groups, const std::vector<std::string>& unknowns, double tolerance) {
-  const std::vector<double> x = to_doubles(unknowns);
+  const std::vector<double> x = parse_doubles(unknowns);
   auto it = std::find_if(groups.begin(), groups.end(),
-                         [&](const Group& g) { return same_unknowns(x, to_doubles(g.unknowns), tolerance); });
+                         [&](const Group& g) { return same_unknowns(x, parse_doubles(g.unknowns), tolerance); });
   if (it != groups.end()) return *it;
   groups.push_back({{}, unknowns, std::numeric_limits<double>::infinity(), 0, {}});
   return groups.back();
@@ -160,7 +154,7 @@ Equilibrium describe_equilibrium(const ProblemSpec& spec, const BasinOptions& op
     for (const T& u : improved ? polished.unknowns : x) e.unknowns.push_back(to_decimal_string(u));
     e.residual_norm = improved ? finite_or_nan(to_double(polished.residual_norm)) : std::nan("");
   });
-  e.unknowns_double = to_doubles(e.unknowns);
+  e.unknowns_double = parse_doubles(e.unknowns);
   const BoundaryProblem<double> problem(spec);
   const auto integrals = problem.integrals(e.unknowns_double);
   e.F = integrals.F, e.Mz = integrals.Mz, e.M3 = integrals.M3, e.H = integrals.H;

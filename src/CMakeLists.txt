@@ -63,7 +63,7 @@ if(KIRCHHOFF_BUILD_CLI)
     cli/cmd_eval.cpp
     cli/cmd_solve.cpp
     cli/cmd_bench.cpp
-    cli/cmd_placeholders.cpp
+    cli/cmd_continue.cpp
     cli/cmd_precision.cpp
     cli/cmd_paper.cpp
     cli/cmd_basin.cpp

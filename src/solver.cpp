@@ -530,13 +530,6 @@ std::vector<T> convert(const std::vector<double>& x) {
   return out;
 }
 
-template <class T>
-std::vector<double> to_doubles(const std::vector<T>& x) {
-  std::vector<double> out;
-  for (const T& v : x) out.push_back(to_double(v));
-  return out;
-}
-
 /// Numerical rank of J: singular values above `threshold` of the largest (J itself is accurate to
 /// about eps^(2/3) of T, far below the default 1e-8).
 template <class T>

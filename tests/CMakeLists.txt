@@ -58,6 +58,11 @@ if(TARGET kirchhoff_ensembles)
                              KIRCHHOFF_EXAMPLES="${PROJECT_SOURCE_DIR}/examples"
                              $<$<BOOL:${KIRCHHOFF_HAVE_MPI}>:KIRCHHOFF_MPIEXEC="${MPIEXEC_EXECUTABLE}">)
   add_dependencies(test_ensembles kirchhoff_cli)
+  kirchhoff_add_test(test_continuation LABEL mpfr SOURCES test_continuation.cpp)
+  target_link_libraries(test_continuation PRIVATE kirchhoff_ensembles)
+  target_compile_definitions(test_continuation PRIVATE KIRCHHOFF_PROGRAM="$<TARGET_FILE:kirchhoff_cli>"
+                             KIRCHHOFF_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
+  add_dependencies(test_continuation kirchhoff_cli)
 endif()
 
 # The package as users take it (tests/package/consumer.cmake, examples/consumer): a fresh install

@@ -18,6 +18,7 @@
 #include <string>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -133,6 +134,15 @@ struct ScalarTraits<ceres::Jet<double, N>> {
 template <class T>
 double to_double(const T& x) {
   return ScalarTraits<T>::to_double(x);
+}
+
+/// Every value of `x` as double (to_double).
+template <class T>
+std::vector<double> to_doubles(const std::vector<T>& x) {
+  std::vector<double> out;
+  out.reserve(x.size());
+  for (const T& v : x) out.push_back(to_double(v));
+  return out;
 }
 
 /// True when x is exactly zero with all its derivative parts: a term skipped because its

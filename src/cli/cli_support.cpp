@@ -1,8 +1,10 @@
 // Exit statuses, error reporting and the options every subcommand shares.
 #include "cli/cli_support.hpp"
 
+#include <cmath>
 #include <iostream>
 #include <new>
+#include <sstream>
 
 #include "io/problem_io.hpp"
 #include "io/result_json.hpp"
@@ -68,6 +70,30 @@ int working_precision(const std::optional<int>& option_bits, int file_bits) {
   }
   io::check_precision_bits(file_bits, "solver.precision_bits");
   return file_bits;
+}
+
+std::vector<std::string> split(const std::string& text, char separator) {
+  std::vector<std::string> parts;
+  std::stringstream stream(text);
+  for (std::string part; std::getline(stream, part, separator);) parts.push_back(part);
+  return parts;
+}
+
+Decimal parse_decimal(const std::string& text, const std::string& option) {
+  try {
+    std::size_t used = 0;
+    const double value = std::stod(text, &used);
+    if (used == text.size() && std::isfinite(value)) return Decimal(text, value);
+  } catch (const std::exception&) {
+  }
+  throw InvalidInput(option, "'" + text + "' is not a finite number");
+}
+
+std::vector<Stage> parse_stages(const std::string& list, const std::string& option) {
+  std::vector<Stage> stages;
+  for (const std::string& name : split(list, ',')) stages.push_back(stage_from_string(name, option));
+  if (stages.empty()) throw InvalidInput(option, "give at least one stage, as simplex,ceres");
+  return stages;
 }
 
 }  // namespace kirchhoff::cli

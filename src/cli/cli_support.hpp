@@ -4,9 +4,12 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "kirchhoff/problem.hpp"
+#include "kirchhoff/solve_options.hpp"
 #include "scalar_dispatch.hpp"
 
 namespace kirchhoff::cli {
@@ -37,6 +40,16 @@ CLI::Option* add_json_flag(CLI::App& command, bool& json);
 
 /// The working precision: `--precision` if given, else the file's; checked against the range.
 int working_precision(const std::optional<int>& option_bits, int file_bits);
+
+/// `text` cut at each `separator` (empty parts kept).
+std::vector<std::string> split(const std::string& text, char separator);
+
+/// An option's number, with its text kept (an MPFR run receives every digit); throws
+/// InvalidInput(option, ...) unless the whole text is a finite number.
+Decimal parse_decimal(const std::string& text, const std::string& option);
+
+/// "simplex,ceres" -> the stages; throws InvalidInput(option, ...) for an unknown name.
+std::vector<Stage> parse_stages(const std::string& list, const std::string& option);
 
 using kirchhoff::with_scalar_for_bits;
 

@@ -29,22 +29,7 @@ struct BasinCommandOptions {
   int deflate = 0;
 };
 
-std::vector<std::string> split(const std::string& text, char separator) {
-  std::vector<std::string> parts;
-  std::stringstream stream(text);
-  for (std::string part; std::getline(stream, part, separator);) parts.push_back(part);
-  return parts;
-}
-
-double parse_number(const std::string& text, const std::string& option) {
-  try {
-    std::size_t used = 0;
-    const double value = std::stod(text, &used);
-    if (used == text.size()) return value;
-  } catch (const std::exception&) {
-  }
-  throw InvalidInput(option, "'" + text + "' is not a number");
-}
+double parse_number(const std::string& text, const std::string& option) { return parse_decimal(text, option).value; }
 
 /// "M3=-2:2,P=-2:2" -> two axes (points from --grid).
 std::array<ensembles::BasinAxis, 2> parse_vary(const std::string& vary) {
@@ -87,9 +72,7 @@ int run_basin(const BasinCommandOptions& command) {
   options.precision_bits = working_precision(command.precision_bits, spec.solver.precision_bits);
   options.solve = spec.solver.options;
   if (!command.stages.empty()) {
-    options.solve.stages.clear();
-    for (const std::string& name : split(command.stages, ','))
-      options.solve.stages.push_back(stage_from_string(name, "--stages"));
+    options.solve.stages = parse_stages(command.stages, "--stages");
   }
   if (command.deflate < 0 || command.deflate > 20) throw InvalidInput("--deflate", "must be from 0 to 20");
   options.deflations = command.deflate;

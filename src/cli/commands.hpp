@@ -26,7 +26,6 @@ Command add_paper_command(CLI::App& app);
 Command add_basin_command(CLI::App& app);
 Command add_scene_command(CLI::App& app);
 Command add_precision_command(CLI::App& app);
-/// Commands whose implementation has not landed: they print "not implemented yet" and exit 2.
-Command add_continue_command_placeholder(CLI::App& app);
+Command add_continue_command(CLI::App& app);
 
 }  // namespace kirchhoff::cli

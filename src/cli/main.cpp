@@ -20,7 +20,7 @@ constexpr std::array<kirchhoff::cli::CommandRegistration, 8> kCommands{
     kirchhoff::cli::add_paper_command,
     kirchhoff::cli::add_basin_command,
     kirchhoff::cli::add_precision_command,
-    kirchhoff::cli::add_continue_command_placeholder,
+    kirchhoff::cli::add_continue_command,
     kirchhoff::cli::add_scene_command,
     kirchhoff::cli::add_bench_command,
 };

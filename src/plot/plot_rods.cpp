@@ -65,10 +65,19 @@ void plot_curves(const std::vector<Curve>& input, const PlotOptions& options, co
   std::vector<PLINT> opt(n, PL_LEGEND_LINE), line_colors(n), line_styles(n, 1), text_colors(n);
   std::vector<PLFLT> line_widths(n, 2.0);
   std::vector<const char*> text(n);
+  // Symbols-only curves (style 0) show their symbol in the legend: plpoin's codes as glyphs.
+  std::vector<PLINT> symbol_colors(n), symbol_numbers(n, 1);
+  std::vector<PLFLT> symbol_scales(n, 1.0);
+  std::vector<const char*> symbols(n, "+");
   for (std::size_t i = 0; i < n; ++i) {
     const PLINT col = curves[i].colour > 0 ? curves[i].colour : colors[i % (sizeof colors / sizeof colors[0])];
     line_colors[i] = col;
     line_styles[i] = std::clamp(curves[i].style, 1, 8);
+    symbol_colors[i] = col;
+    if (curves[i].style == 0) {
+      opt[i] = PL_LEGEND_SYMBOL;
+      symbols[i] = curves[i].symbol == 3 ? "*" : curves[i].symbol == 4 ? "o" : curves[i].symbol == 5 ? "x" : "+";
+    }
     text_colors[i] = 15;
     text[i] = curves[i].label.c_str();
     plcol0(col);
@@ -78,7 +87,7 @@ void plot_curves(const std::vector<Curve>& input, const PlotOptions& options, co
     for (std::size_t k = 0; k < std::min(curves[i].x.size(), curves[i].y.size()); ++k)
       if (std::isfinite(curves[i].x[k]) && std::isfinite(curves[i].y[k]))
         x.push_back(curves[i].x[k]), y.push_back(curves[i].y[k]);
-    plline(static_cast<PLINT>(x.size()), x.data(), y.data());
+    if (curves[i].style != 0) plline(static_cast<PLINT>(x.size()), x.data(), y.data());
     if (curves[i].symbol >= 0) plpoin(static_cast<PLINT>(x.size()), x.data(), y.data(), curves[i].symbol);
   }
   plwidth(1.0);
@@ -91,8 +100,8 @@ void plot_curves(const std::vector<Curve>& input, const PlotOptions& options, co
                                     : PL_POSITION_TOP | PL_POSITION_RIGHT | PL_POSITION_INSIDE,
              0.02, options.legend_outside ? 0.0 : 0.02, 0.12, 0, 15, 1, 0, 0,
              static_cast<PLINT>(n), opt.data(), 1.0, 1.0, 2.0, 1.0, text_colors.data(), text.data(), nullptr,
-             nullptr, nullptr, nullptr, line_colors.data(), line_styles.data(), line_widths.data(), nullptr,
-             nullptr, nullptr, nullptr);
+             nullptr, nullptr, nullptr, line_colors.data(), line_styles.data(), line_widths.data(), symbol_colors.data(),
+             symbol_scales.data(), symbol_numbers.data(), symbols.data());
   }
   plend();
 }

@@ -11,7 +11,7 @@ struct Curve {
   std::vector<double> x, y;
   std::string label;  ///< legend entry
   int colour = 0;     ///< PLplot cmap0 index; 0 = the next of the plot's cycle
-  int style = 1;      ///< PLplot line style 1 (solid) to 8
+  int style = 1;      ///< PLplot line style 1 (solid) to 8; 0: no line (its symbols only)
   int symbol = -1;    ///< PLplot plpoin symbol code drawn at every point as well (-1: the line only)
 };
 
