@@ -290,25 +290,44 @@ std::vector<double> ceres_refine(const BoundaryProblem<double>& problem, std::ve
 
 // --- Continuation: homotopy from an easy problem to the given one ---
 
-/// The problem at homotopy parameter t in (0, 1] (t = 1: `given`): clamped-loaded, a rod of
-/// length t L under the same loads; clamped-position, length and chord t times theirs under the
-/// same tension; clamped-pinned and clamped-clamped, the right end moved from where the straight
-/// rod ends (t = 0) to the given one: position along the line, frame by slerp.
-Problem<double> homotopy_problem(const Problem<double>& given, double t) {
+/// The homotopies from an easy problem (t = 0) to the given one (t = 1).
+enum class Homotopy {
+  Length,    ///< a rod of length t L: clamped-loaded under the same loads; clamped-position with
+             ///< its chord t times the given one under the same tension
+  RightEnd,  ///< the right end moved from where the straight rod ends (t = 0) to the given one:
+             ///< position along the line, frame (clamped-clamped) by slerp; loads of the kind kept
+};
+
+/// The homotopies tried for a kind, in order: the first that reaches t = 1 wins.
+std::vector<Homotopy> homotopies_for(ProblemKind kind) {
+  switch (kind) {
+    case ProblemKind::ClampedLoaded: return {Homotopy::Length};
+    case ProblemKind::ClampedPosition: return {Homotopy::Length, Homotopy::RightEnd};
+    case ProblemKind::ClampedPinned:
+    case ProblemKind::ClampedClamped: return {Homotopy::RightEnd};
+  }
+  return {};
+}
+
+/// The problem at homotopy parameter t in [0, 1] of `homotopy` (t = 1: `given`).
+Problem<double> homotopy_problem(const Problem<double>& given, Homotopy homotopy, double t) {
   Problem<double> p = given;
   const Vec3<double> d1 = given.left.d1.normalized(), d2 = given.left.d2.normalized(), d3 = d1.cross(d2);
   const Vec3<double> straight_end = given.left.position + given.rod.length * d3;
   const auto move_position = [&](Vec3<double>& position) { position = straight_end + t * (position - straight_end); };
+  if (homotopy == Homotopy::Length) p.rod.length = t * given.rod.length;
   return std::visit(
       [&](auto& end) -> Problem<double> {
         using End = std::decay_t<decltype(end)>;
         if constexpr (std::is_same_v<End, LoadedEnd<double>>) {
-          p.rod.length = t * given.rod.length;
-          return p;
+          return p;  // only the length moves
         } else if constexpr (std::is_same_v<End, PositionEnd<double>>) {
-          // The chord scaled with the length, the tension kept: F (t L)^2 small at small t.
-          p.rod.length = t * given.rod.length;
-          end.position = given.left.position + t * (end.position - given.left.position);
+          // Length: the chord scaled with it, the tension kept (F (t L)^2 small at small t).
+          if (homotopy == Homotopy::Length) {
+            end.position = given.left.position + t * (end.position - given.left.position);
+          } else {
+            move_position(end.position);  // t = 0: the straight rod under its tension along d3
+          }
           return p;
         } else if constexpr (std::is_same_v<End, PinnedEnd<double>>) {
           move_position(end.position);
@@ -346,28 +365,33 @@ std::pair<std::vector<double>, bool> correct(const Problem<double>& at, const st
   return {std::move(y), ok};
 }
 
-std::vector<double> continuation_stage(const BoundaryProblem<double>& problem, std::vector<double> x,
-                                       const SolveOptions& options, StageSummary& stage) {
+/// Where one homotopy got to: t reached (1: the given problem, with `unknowns` its root), steps.
+struct HomotopyRun {
+  std::vector<double> unknowns;
+  double t = 0;
+  int steps = 0;
+  std::string failure;  ///< why it stopped before t = 1
+};
+
+/// Follows `homotopy` from its easy end to the given problem: secant predictor, Levenberg-
+/// Marquardt corrector, step control, a guard against jumping to another branch.
+HomotopyRun follow_homotopy(const BoundaryProblem<double>& problem, const std::vector<double>& x, Homotopy homotopy,
+                            const SolveOptions& options, int& evaluations) {
   const ContinuationOptions& o = options.continuation;
-  std::vector<double> r;
-  // Already at a root as far as double tells (a polish at a higher precision finishes it): stay.
-  if (detail::try_residual(problem, x, r) &&
-      std::sqrt(2 * detail::half_squared_norm(r)) <= std::max(o.corrector_tolerance, options.tolerance)) {
-    stage.termination = Termination::Converged;
-    stage.message = "already at a root (|r| <= corrector_tolerance in double): nothing to continue";
-    return x;
-  }
   const Problem<double>& given = problem.problem();
-  const bool in_length = given.kind() == ProblemKind::ClampedLoaded || given.kind() == ProblemKind::ClampedPosition;
   const double corrector_tolerance = std::max(o.corrector_tolerance, options.tolerance);
-  int evaluations = 0;
-  double t = in_length ? o.initial_fraction : 0.0;
-  std::vector<double> at_t(x.size(), 0.0);  // the straight rod's unknowns
-  if (in_length) {
+  HomotopyRun run;
+  double& t = run.t;
+  // t = 0 of RightEnd for the left-load kinds: the unloaded straight rod, zero unknowns. Else
+  // (and for clamped-position, whose straight rod sits at the pole z = 1 of its unknowns) the
+  // first point is t = initial_fraction, corrected from x or solved from the kind's start.
+  std::vector<double> at_t(x.size(), 0.0);
+  if (homotopy == Homotopy::Length || problem.kind() == ProblemKind::ClampedPosition) {
+    t = o.initial_fraction;
     bool ok = false;
-    const Problem<double> first = homotopy_problem(given, t);
+    const Problem<double> first = homotopy_problem(given, homotopy, t);
     std::tie(at_t, ok) = correct(first, x, options, corrector_tolerance, evaluations);
-    if (!ok) {  // from the short rod's own start (the kind's default), by the local stages
+    if (!ok) {  // from the first problem's own start (the kind's default), by the local stages
       const BoundaryProblem<double> short_rod(first);
       SolveOptions local = options;
       local.stages = {Stage::Simplex, Stage::Ceres};
@@ -379,22 +403,20 @@ std::vector<double> continuation_stage(const BoundaryProblem<double>& problem, s
       at_t = s.unknowns;
     }
     if (!ok) {
-      stage.evaluations = evaluations;
-      stage.message = "the short rod's problem did not converge; unknowns unchanged";
-      return x;
+      run.failure = "the first problem of the homotopy did not converge";
+      return run;
     }
   }
   std::vector<double> previous;
   double t_previous = t, step = o.initial_step;
-  int steps = 0;
-  while (t < 1 && steps < o.max_steps && step >= o.min_step) {
-    ++steps;
+  while (t < 1 && run.steps < o.max_steps && step >= o.min_step) {
+    ++run.steps;
     const double t_next = std::min(1.0, t + step);
     std::vector<double> predicted = at_t;  // secant predictor once two points are known
     if (!previous.empty())
       for (std::size_t j = 0; j < x.size(); ++j)
         predicted[j] += (at_t[j] - previous[j]) * (t_next - t) / (t - t_previous);
-    auto [corrected, ok] = correct(homotopy_problem(given, t_next), predicted, options,
+    auto [corrected, ok] = correct(homotopy_problem(given, homotopy, t_next), predicted, options,
                                    t_next == 1.0 ? options.tolerance : corrector_tolerance, evaluations);
     if (!ok && t_next == 1.0) {  // the given problem may not reach its tolerance in double
       std::vector<double> r1;
@@ -411,18 +433,45 @@ std::vector<double> continuation_stage(const BoundaryProblem<double>& problem, s
     at_t = std::move(corrected), t = t_next;
     step = std::min(o.max_step, 1.5 * step);
   }
-  stage.evaluations = evaluations;
-  std::ostringstream message;
-  message << (in_length ? "length" : "right end") << " homotopy: " << steps << " steps, ";
   if (t < 1) {
-    message << "stopped at t = " << t << (steps >= o.max_steps ? " (maximum steps)" : " (step below min_step)");
-    stage.message = message.str();
-    if (steps >= o.max_steps) stage.termination = Termination::MaxEvaluations;
+    run.failure = run.steps >= o.max_steps ? "maximum steps" : "step below min_step";
+    return run;
+  }
+  run.unknowns = std::move(at_t);
+  return run;
+}
+
+std::vector<double> continuation_stage(const BoundaryProblem<double>& problem, std::vector<double> x,
+                                       const SolveOptions& options, StageSummary& stage) {
+  const ContinuationOptions& o = options.continuation;
+  std::vector<double> r;
+  // Already at a root as far as double tells (a polish at a higher precision finishes it): stay.
+  if (detail::try_residual(problem, x, r) &&
+      std::sqrt(2 * detail::half_squared_norm(r)) <= std::max(o.corrector_tolerance, options.tolerance)) {
+    stage.termination = Termination::Converged;
+    stage.message = "already at a root (|r| <= corrector_tolerance in double): nothing to continue";
     return x;
   }
-  message << "reached t = 1";
-  stage.message = message.str();
-  return at_t;
+  int evaluations = 0, steps = 0;
+  std::ostringstream message;
+  bool max_steps = false;
+  for (Homotopy homotopy : homotopies_for(problem.kind())) {
+    const HomotopyRun run = follow_homotopy(problem, x, homotopy, options, evaluations);
+    steps += run.steps;
+    message << (homotopy == Homotopy::Length ? "length" : "right end") << " homotopy: " << run.steps << " steps, ";
+    if (run.failure.empty()) {
+      message << "reached t = 1";
+      stage.evaluations = evaluations;
+      stage.message = message.str();
+      return run.unknowns;
+    }
+    message << "stopped at t = " << run.t << " (" << run.failure << "); ";
+    max_steps = max_steps || run.failure == "maximum steps";
+  }
+  stage.evaluations = evaluations;
+  stage.message = message.str() + "unknowns unchanged";
+  if (max_steps) stage.termination = Termination::MaxEvaluations;
+  return x;
 }
 
 // --- Newton polish at the working precision ---

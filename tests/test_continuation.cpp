@@ -212,6 +212,21 @@ TEST(Continuation, FoldOfThePapersBranchIsLocatedAndPassed) {
   for (std::size_t j = 0; j < 2; ++j) EXPECT_NEAR(at20[1]->unknowns_double[j], s.unknowns[j], 1e-9);
 }
 
+// The paper's root near (-0.2618, 0.3754) at L = 30, which no start of the basin grid reaches
+// (README, basins): from the L = 20 default start (-2, -2) down in L through the fold and back up
+// the P > 0 branch, it is the row at L = 30; the same digits as the 256-bit branch above.
+TEST(Continuation, ThePositiveRootAtThirtyIsReachedThroughTheFoldFromTheDefaultStart) {
+  const ProblemSpec spec = paper_example("20", "-2", "-2");
+  const Branch branch = trace_branch(spec, options_in("length", "5", {"30"}));
+  EXPECT_EQ(branch.folds, 1);
+  const BranchPoint* at30 = row_at(branch, 30);
+  ASSERT_NE(at30, nullptr);
+  EXPECT_EQ(at30->status, SolveStatus::Converged);
+  EXPECT_LT(at30->shooting_residual_norm, 1e-9);
+  EXPECT_NEAR(at30->unknowns_double[0], -0.26184824176793819483, 1e-9);
+  EXPECT_NEAR(at30->unknowns_double[1], 0.37538525769852755799, 1e-9);
+}
+
 }  // namespace
 }  // namespace kirchhoff::ensembles
 
