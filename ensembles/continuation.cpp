@@ -14,6 +14,7 @@
 
 #include "ensembles/output_file.hpp"
 #include "ensembles/table_text.hpp"
+#include "ensembles/arclength.hpp"
 #include "kirchhoff/decimal.hpp"
 #include "kirchhoff/errors.hpp"
 #include "plot/plot_rods.hpp"
@@ -24,9 +25,7 @@ namespace kirchhoff::ensembles {
 namespace {
 
 template <class T>
-using MatrixT = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
-template <class T>
-using VectorT = Eigen::Matrix<T, Eigen::Dynamic, 1>;
+using VectorT = detail::ArcVector<T>;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
@@ -60,14 +59,18 @@ template <class T>
 class Tracer {
  public:
   Tracer(const ProblemSpec& spec, const BranchOptions& options)
-      : options_(options), base_(to_problem<T>(spec)), names_(BoundaryProblem<T>(base_).unknown_names()),
-        base_double_(to_problem<double>(spec)) {
-    n_ = static_cast<int>(names_.size());
-    m_ = BoundaryProblem<T>(base_).num_residuals();
-    from_ = to_scalar<T>(parameter_in(spec, options.parameter));
-    span_ = to_scalar<T>(options.to) - from_;
-    tolerance_ = T(options.solve.tolerance);
-  }
+      : options_(options),
+        base_(to_problem<T>(spec)),
+        names_(BoundaryProblem<T>(base_).unknown_names()),
+        base_double_(to_problem<double>(spec)),
+        n_(static_cast<int>(names_.size())),
+        m_(BoundaryProblem<T>(base_).num_residuals()),
+        from_(to_scalar<T>(parameter_in(spec, options.parameter))),
+        span_(to_scalar<T>(options.to) - from_),
+        tolerance_(options.solve.tolerance) {}
+
+  Tracer(const Tracer&) = delete;  // arc_ calls back into this object
+  Tracer& operator=(const Tracer&) = delete;
 
   Branch trace() {
     const auto started = std::chrono::steady_clock::now();
@@ -95,7 +98,7 @@ class Tracer {
     VectorT<T> tau;
     VectorT<T> along_u = VectorT<T>::Zero(n_ + 1);
     along_u[n_] = T(1);
-    if (!tangent(y, along_u, tau)) {
+    if (!arc_.tangent(y, along_u, tau)) {
       branch.message = "the Jacobian at the start cannot be evaluated: no tangent";
       branch.seconds = seconds_();
       return branch;
@@ -105,46 +108,34 @@ class Tracer {
       if (to_scalar<T>(a) == from_) crossed_.push_back(&a);
 
     T h(options_.initial_step);
-    const T cos_max_turn(std::cos(options_.max_turn));
     int attempts = 0;
     branch.message = "maximum steps reached before the end";
     while (attempts < options_.max_steps) {
       ++attempts;
-      std::vector<T> predicted = y;
-      for (int j = 0; j <= n_; ++j) predicted[j] += h * tau[j];
-      const Correction c = correct_along(predicted, tau);
-      VectorT<T> tau_next;
-      bool ok = c.converged && tangent(c.y, tau, tau_next);
-      T distance(0), turn_cos(1);
-      if (ok) {
-        distance = norm_of(difference(c.y, predicted), c.y.size());
-        turn_cos = tau.dot(tau_next);
-        ok = distance <= T(options_.max_correction) * h && turn_cos >= cos_max_turn;
-      }
-      if (!ok) {
+      const typename detail::Arclength<T>::Step step = arc_.try_step(y, tau, h);
+      if (!step.accepted) {
         ++branch.rejected_steps;
         h /= 2;
         if (h < T(options_.min_step)) {
           std::ostringstream why;
           why << "step below min_step (" << options_.min_step << ") at " << options_.parameter.name << " = "
               << to_double(lambda_of(y)) << ": "
-              << (c.converged ? "the branch turns too sharply" : "the corrector does not converge there");
+              << (step.point.converged ? "the branch turns too sharply" : "the corrector does not converge there");
           branch.message = why.str();
           break;
         }
         continue;
       }
       ++branch.steps;
-      if (finish_step(branch, y, tau, c.y, tau_next)) {
+      if (finish_step(branch, y, tau, step.point.y, step.tangent)) {
         branch.reached = branch.points.back().status == SolveStatus::Converged;
         branch.message = branch.reached ? "reached " + options_.parameter.name + " = " + options_.to.text
                                         : "the point at " + options_.parameter.name + " = " + options_.to.text +
                                               " did not converge";
         break;
       }
-      y = c.y, tau = tau_next;
-      if (distance <= T(0.1 * options_.max_correction) * h && turn_cos >= T(std::cos(options_.max_turn / 2)))
-        h = std::min(T(1.5) * h, T(options_.max_step));
+      y = step.point.y, tau = step.tangent;
+      if (arc_.easy(step, h)) h = std::min(T(1.5) * h, T(options_.max_step));
       if (y[n_] < T(-1)) {
         branch.message = "the branch turned back and left the range past the start";
         break;
@@ -157,11 +148,7 @@ class Tracer {
   }
 
  private:
-  struct Correction {
-    std::vector<T> y;
-    T residual_norm{0};  ///< |G| (the rod's residual only)
-    bool converged = false;
-  };
+  using Correction = typename detail::Arclength<T>::Correction;
 
   T lambda_of(const std::vector<T>& y) const { return from_ + span_ * y[static_cast<std::size_t>(n_)]; }
 
@@ -187,84 +174,10 @@ class Tracer {
 
   bool residual_y(const std::vector<T>& y, std::vector<T>& r) const { return residual(y, lambda_of(y), r); }
 
-  /// The unit tangent at y: J tau = 0 with previous . tau = 1 (least squares, minimum norm),
-  /// normalised; it continues `previous`.
-  bool tangent(const std::vector<T>& y, const VectorT<T>& previous, VectorT<T>& tau) {
-    MatrixT<T> J;
-    const auto g = [&](const std::vector<T>& v, std::vector<T>& r) { return residual_y(v, r); };
-    if (!detail::jacobian_of(g, m_, y, J, evaluations_)) return false;
-    MatrixT<T> A(m_ + 1, n_ + 1);
-    A.topRows(m_) = J;
-    A.row(m_) = previous.transpose();
-    VectorT<T> b = VectorT<T>::Zero(m_ + 1);
-    b[m_] = T(1);
-    tau = A.completeOrthogonalDecomposition().solve(b);
-    const T length = tau.norm();
-    if (!is_finite(length) || !(length > 0)) return false;
-    tau /= length;
-    return true;
-  }
-
-  /// Minimum-norm Newton on f (rows entries, the first m_ of them G) from y. Converged when |G|
-  /// <= tolerance; it goes on while the steps contract (each at most half the previous) down to
-  /// the working precision. A step that does not contract before the tolerance is met fails
-  /// the point (the start lies outside Newton's basin: the predictor went too far).
-  template <class F>
-  Correction newton(const F& f, int rows, std::vector<T> y) {
-    using std::abs;
-    Correction out;
-    std::vector<T> r;
-    ++evaluations_;
-    if (!f(y, r)) return out;
-    T current = norm_of(r, static_cast<std::size_t>(m_));
-    T previous_step = std::numeric_limits<T>::infinity();
-    const T ulps = T(8) * ScalarTraits<T>::epsilon();
-    for (int k = 0; k < options_.max_corrector_iterations && current != 0; ++k) {
-      MatrixT<T> J;
-      if (!detail::jacobian_of(f, rows, y, J, evaluations_)) return out;
-      VectorT<T> rv(rows);
-      for (int i = 0; i < rows; ++i) rv[i] = r[static_cast<std::size_t>(i)];
-      const VectorT<T> d = J.completeOrthogonalDecomposition().solve(rv);
-      bool at_floor = true;
-      for (std::size_t j = 0; j < y.size(); ++j)
-        if (abs(d[static_cast<int>(j)]) > ulps * std::max<T>(T(1), T(abs(y[j])))) at_floor = false;
-      if (at_floor) break;
-      const T step = d.norm();
-      if (step > previous_step / 2) {
-        if (current <= tolerance_) break;  // rounding noise past the tolerance
-        return out;
-      }
-      std::vector<T> trial = y;
-      for (std::size_t j = 0; j < y.size(); ++j) trial[j] -= d[static_cast<int>(j)];
-      std::vector<T> rt;
-      ++evaluations_;
-      if (!f(trial, rt)) return out;
-      const T trial_norm = norm_of(rt, static_cast<std::size_t>(m_));
-      if (current <= tolerance_ && !(trial_norm < current)) break;
-      y = std::move(trial), r = std::move(rt), current = trial_norm, previous_step = step;
-    }
-    out.y = std::move(y);
-    out.residual_norm = current;
-    out.converged = current <= tolerance_;
-    return out;
-  }
-
-  /// The corrector of a step: G(y) = 0 and tau . (y - predicted) = 0.
-  Correction correct_along(const std::vector<T>& predicted, const VectorT<T>& tau) {
-    const auto f = [&](const std::vector<T>& v, std::vector<T>& r) {
-      if (!residual_y(v, r)) return false;
-      T c(0);
-      for (int j = 0; j <= n_; ++j) c += tau[j] * (v[static_cast<std::size_t>(j)] - predicted[static_cast<std::size_t>(j)]);
-      r.push_back(c);
-      return true;
-    };
-    return newton(f, m_ + 1, predicted);
-  }
-
   /// The point at exactly lambda (G(x, lambda) = 0 in x) from x's guess: y with u from lambda.
   Correction correct_at(const std::vector<T>& guess, const T& lambda) {
     const auto f = [&](const std::vector<T>& x, std::vector<T>& r) { return residual(x, lambda, r); };
-    Correction c = newton(f, m_, std::vector<T>(guess.begin(), guess.begin() + n_));
+    Correction c = arc_.newton(f, m_, std::vector<T>(guess.begin(), guess.begin() + n_));
     if (c.y.empty()) c.y.assign(guess.begin(), guess.begin() + n_);
     c.y.push_back((lambda - from_) / span_);
     return c;
@@ -277,7 +190,7 @@ class Tracer {
                    const VectorT<T>& tau_next) {
     const int step = branch.steps;
     if ((tau[n_] > 0) != (tau_next[n_] > 0)) {
-      const auto [fold, fold_tau] = locate_fold(y, tau, next);
+      const auto [fold, fold_tau] = arc_.locate_fold(y, tau, next);
       ++branch.folds;
       if (crossings(branch, step, y, fold)) return true;
       add_row(branch, step, BranchPointKind::Fold, fold, lambda_of(fold), fold_tau);
@@ -311,40 +224,13 @@ class Tracer {
       VectorT<T> t;
       VectorT<T> direction(n_ + 1);
       for (int j = 0; j <= n_; ++j) direction[j] = b[static_cast<std::size_t>(j)] - a[static_cast<std::size_t>(j)];
-      if (!tangent(c.y, direction, t)) t = direction / direction.norm();
+      if (!arc_.tangent(c.y, direction, t)) t = direction / direction.norm();
       const bool is_end = value == &options_.to;
       add_row(branch, step, is_end ? BranchPointKind::End : BranchPointKind::At, c.y, lambda, t, &c);
       if (is_end) return true;
       crossed_.push_back(value);
     }
     return false;
-  }
-
-  /// The fold between y (tangent tau) and next: bisection in arclength along tau for the point
-  /// where the tangent's u component changes sign, to sqrt(eps) of the step.
-  std::pair<std::vector<T>, VectorT<T>> locate_fold(const std::vector<T>& y, const VectorT<T>& tau,
-                                                     const std::vector<T>& next) {
-    using std::sqrt;
-    T lo(0), hi(0);
-    for (int j = 0; j <= n_; ++j) hi += tau[j] * (next[static_cast<std::size_t>(j)] - y[static_cast<std::size_t>(j)]);
-    const T resolution = sqrt(ScalarTraits<T>::epsilon()) * hi;
-    std::vector<T> best = next;
-    VectorT<T> best_tau = tau;
-    for (int k = 0; k < 200 && hi - lo > resolution; ++k) {
-      const T mid = (lo + hi) / 2;
-      std::vector<T> predicted = y;
-      for (int j = 0; j <= n_; ++j) predicted[static_cast<std::size_t>(j)] += mid * tau[j];
-      const Correction c = correct_along(predicted, tau);
-      VectorT<T> t;
-      if (!c.converged || !tangent(c.y, tau, t)) break;  // keep the best bracket so far
-      if ((t[n_] > 0) == (tau[n_] > 0)) {
-        lo = mid;
-      } else {
-        hi = mid;
-        best = c.y, best_tau = t;
-      }
-    }
-    return {best, best_tau};
   }
 
   void add_row(Branch& branch, int step, BranchPointKind kind, const std::vector<T>& y, const T& lambda,
@@ -364,8 +250,8 @@ class Tracer {
     p.unknowns_double = to_doubles(x);
     p.shooting_residual_norm = shooting_check(p.unknowns_double, p.parameter);
     p.parameter_slope = to_double(span_ * tau[n_]);
-    p.evaluations = evaluations_ - evaluations_reported_;
-    evaluations_reported_ = evaluations_;
+    p.evaluations = evaluations_ + arc_.evaluations - evaluations_reported_;
+    evaluations_reported_ = evaluations_ + arc_.evaluations;
     p.seconds = seconds_();
     branch.points.push_back(std::move(p));
   }
@@ -388,7 +274,10 @@ class Tracer {
   Problem<double> base_double_;
   int n_ = 0, m_ = 0;
   T from_{0}, span_{1}, tolerance_{0};
-  int evaluations_ = 0, evaluations_reported_ = 0;
+  int evaluations_ = 0, evaluations_reported_ = 0;  ///< the first solve's; arc_ counts the rest
+  detail::Arclength<T> arc_{[this](const std::vector<T>& y, std::vector<T>& r) { return residual_y(y, r); }, m_,
+                            tolerance_, detail::ArclengthOptions{options_.max_corrector_iterations,
+                                                                 options_.max_correction, options_.max_turn}};
   std::vector<const Decimal*> crossed_;  ///< requested values that got their row
   std::function<double()> seconds_;
 };
