@@ -20,6 +20,7 @@
 
 #include "ensembles/basin.hpp"
 #include "ensembles/runner.hpp"
+#include "io/problem_io.hpp"
 #include "kirchhoff/paper_example.hpp"
 
 namespace kirchhoff::ensembles {
@@ -156,6 +157,46 @@ TEST(Basin, PaperExampleAtLTenFindsThePapersRootAndTheSameMapOnAnyNumberOfThread
   for (std::size_t k = 1; k < one.equilibria.size(); ++k)
     EXPECT_LT(one.equilibria[k - 1].unknowns_double, one.equilibria[k].unknowns_double);
 }
+
+#ifdef KIRCHHOFF_EXAMPLES
+// The README's basin table ("Basins of convergence and robustness"): the paper's example over
+// 15 x 15 starts in [-2, 2]^2 from examples/paper_L{10,20,30}.json, 2 threads. Converged starts by
+// the local stages and by the default pipeline, equilibria with --deflate 4, and whether the
+// paper's root is among them (each equilibrium re-checked by the shooting baseline).
+TEST(Basin, ReadmeTableOfThePapersExampleAtTenTwentyThirty) {
+  struct Row {
+    const char* file;
+    int local, by_default, equilibria;
+    double paper_M3, paper_P;  // the paper's root (README), NaN: not asserted
+    bool paper_root_found;
+  };
+  const Row rows[] = {{"paper_L10.json", 225, 225, 3, -0.25833, -0.37407, true},
+                      {"paper_L20.json", 23, 225, 2, -0.26166, 0.37532, true},
+                      {"paper_L30.json", 52, 225, 4, -0.26185, 0.37539, false}};
+  for (const Row& row : rows) {
+    const ProblemSpec spec = io::read_problem_file(std::string(KIRCHHOFF_EXAMPLES) + "/" + row.file);
+    BasinOptions options = paper_grid(15, 2);
+    options.solve = spec.solver.options;
+    options.solve.stages = {Stage::Simplex, Stage::Ceres};
+    EXPECT_EQ(map_basin(spec, options).converged, row.local) << row.file;
+    options.solve.stages = SolveOptions{}.stages;  // the default pipeline
+    options.deflations = 4;
+    const BasinMap map = map_basin(spec, options);
+    EXPECT_EQ(map.converged, row.by_default) << row.file;
+    EXPECT_EQ(static_cast<int>(map.equilibria.size()), row.equilibria) << row.file;
+    double shares = 0;
+    bool found = false;
+    for (const Equilibrium& e : map.equilibria) {
+      shares += e.share;
+      EXPECT_TRUE(e.checked_by_shooting) << row.file << " #" << e.id;
+      found = found || (std::abs(e.unknowns_double[0] - row.paper_M3) < 1e-4 &&
+                        std::abs(e.unknowns_double[1] - row.paper_P) < 1e-4);
+    }
+    EXPECT_NEAR(shares, 1.0, 1e-12) << row.file;
+    EXPECT_EQ(found, row.paper_root_found) << row.file;
+  }
+}
+#endif
 
 TEST(Basin, EnergyAndCurvatureOfAPureMomentArc) {
   // An independent check of the quadrature: with no force and a moment 0.3 e_y, a rod clamped
