@@ -13,6 +13,7 @@
 #include <boost/multiprecision/eigen.hpp>
 
 #include "ensembles/output_file.hpp"
+#include "ensembles/runner.hpp"
 #include "ensembles/table_text.hpp"
 #include "ensembles/arclength.hpp"
 #include "kirchhoff/decimal.hpp"
@@ -110,7 +111,12 @@ class Tracer {
     T h(options_.initial_step);
     int attempts = 0;
     branch.message = "maximum steps reached before the end";
+    const InterruptScope interrupt;
     while (attempts < options_.max_steps) {
+      if (interrupt.requested()) {
+        branch.message = "interrupted (SIGINT): the branch traced so far is written";
+        break;
+      }
       ++attempts;
       const typename detail::Arclength<T>::Step step = arc_.try_step(y, tau, h);
       if (!step.accepted) {

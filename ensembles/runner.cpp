@@ -27,24 +27,20 @@ namespace {
 
 bool g_mpi_active = false;
 
-/// Set by SIGINT while a run is going on; tasks not yet started are then skipped.
+/// Set by SIGINT while an InterruptScope lives; tasks not yet started are then skipped.
 volatile std::sig_atomic_t g_interrupted = 0;
 extern "C" void on_interrupt(int) { g_interrupted = 1; }
 
-/// Installs the SIGINT handler for the duration of a run and restores the previous one.
-class InterruptScope {
- public:
-  InterruptScope() {
-    g_interrupted = 0;
-    previous_ = std::signal(SIGINT, on_interrupt);
-  }
-  ~InterruptScope() { std::signal(SIGINT, previous_ == SIG_ERR ? SIG_DFL : previous_); }
-  InterruptScope(const InterruptScope&) = delete;
-  InterruptScope& operator=(const InterruptScope&) = delete;
+}  // namespace
 
- private:
-  void (*previous_)(int);
-};
+InterruptScope::InterruptScope() {
+  g_interrupted = 0;
+  previous_ = std::signal(SIGINT, on_interrupt);
+}
+InterruptScope::~InterruptScope() { std::signal(SIGINT, previous_ == SIG_ERR ? SIG_DFL : previous_); }
+bool InterruptScope::requested() const { return g_interrupted != 0; }
+
+namespace {
 
 std::string escape(const std::string& text) {
   std::string out;
@@ -317,7 +313,7 @@ std::vector<TaskRecord> run(std::size_t n, const Task& task, const RunnerOptions
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
 #endif
     for (long k = 0; k < count; ++k) {
-      if (g_interrupted) continue;
+      if (interrupt.requested()) continue;
       TaskRecord& record = records[mine[static_cast<std::size_t>(k)]];
       const auto start = std::chrono::steady_clock::now();
       try {

@@ -53,6 +53,20 @@ using Task = std::function<std::string(std::size_t index)>;
 /// Throws std::runtime_error when the journal cannot be written.
 std::vector<TaskRecord> run(std::size_t n, const Task& task, const RunnerOptions& options);
 
+/// SIGINT (Ctrl-C) caught while it lives (the previous handler restored after): a long job polls
+/// requested() and stops cleanly, writing what it has. One at a time.
+class InterruptScope {
+ public:
+  InterruptScope();
+  ~InterruptScope();
+  InterruptScope(const InterruptScope&) = delete;
+  InterruptScope& operator=(const InterruptScope&) = delete;
+  bool requested() const;  ///< true once SIGINT arrived
+
+ private:
+  void (*previous_)(int);
+};
+
 /// Removes every rank's file of `journal` (once the outputs it served are complete).
 void remove_journal(const std::string& journal);
 

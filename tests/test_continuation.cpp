@@ -276,6 +276,23 @@ TEST(ContinueProgram, WritesTheBranchWithExactRowsAndExitsByWhetherItReachedTheE
   EXPECT_NE(read(folder.path / "short/branch.csv").find(",fold,"), std::string::npos);
 }
 
+// SIGINT part-way: the branch traced so far is written (atomically, whole rows), exit 1.
+TEST(ContinueProgram, InterruptedBySigintWritesTheBranchSoFar) {
+  Folder folder;
+  const std::string arguments = "continue " + std::string(KIRCHHOFF_EXAMPLES) +
+                                "/paper_L20_positive.json --param length --to 100 --precision 256 --max-step 0.0005 --out out";
+  const std::string command = "cd '" + folder.path.string() + "' && timeout --preserve-status -s INT 2 '" +
+                              KIRCHHOFF_PROGRAM + "' " + arguments + " >stdout 2>stderr";
+  const int raw = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(raw));
+  EXPECT_EQ(WEXITSTATUS(raw), 1) << read(folder.path / "stdout") << read(folder.path / "stderr");
+  EXPECT_NE(read(folder.path / "stdout").find("interrupted (SIGINT)"), std::string::npos) << read(folder.path / "stdout");
+  const std::string csv = read(folder.path / "out/branch.csv");
+  EXPECT_NE(csv.find("\n0,start,20,converged,"), std::string::npos) << csv.substr(0, 400);
+  EXPECT_EQ(csv.find(",end,"), std::string::npos);
+  EXPECT_EQ(csv.back(), '\n');
+}
+
 TEST(ContinueProgram, BadOptionsAreNamed) {
   Folder folder;
   const std::pair<const char*, const char*> cases[] = {
