@@ -113,3 +113,12 @@ if(TARGET kirchhoff_cli)
     message(STATUS "kirchhoff: no python3 with vtk (python3-vtk9): the scene tests are not added")
   endif()
 endif()
+
+# Extremes of valid input and no false success (issue 10): the library and the program.
+if(TARGET kirchhoff_io)
+  kirchhoff_add_test(test_extremes LABEL unit SOURCES test_extremes.cpp)
+  target_link_libraries(test_extremes PRIVATE kirchhoff_io)
+  target_compile_definitions(test_extremes PRIVATE KIRCHHOFF_PROGRAM="$<TARGET_FILE:kirchhoff_cli>"
+                                                  KIRCHHOFF_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
+  add_dependencies(test_extremes kirchhoff_cli)
+endif()

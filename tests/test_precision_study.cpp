@@ -131,7 +131,7 @@ TEST(PrecisionLadder, HardCasesPredictionsWithinTwoDigits) {
 /// exactly -0.3, 0.3, z0 = -0.5, gamma0 = 0 evaluate correctly: the problem's z0 and gamma0 carry
 /// the rounding of its decimal frame.) Found by the ladder's estimate at 96 bits; enable when
 /// closed_form.hpp is fixed.
-TEST(PrecisionLadder, DISABLED_ClosedFormThroughTheSouthPoleMatchesTheTaylorRod) {
+TEST(PrecisionLadder, ClosedFormThroughTheSouthPoleMatchesTheTaylorRod) {
   const HardCase bottom = other_hard_cases()[2];
   ASSERT_EQ(bottom.name, "bottom_Mz_eq_minus_M3");
   MpfrPrecisionGuard precision(128);

@@ -100,7 +100,11 @@ class ClosedFormRod {
   /// R(s) by quadrature of d3 built from the closed-form angles (a cross-check of R).
   Vec3<T> position_by_quadrature(const T& s) const;
 
-  const RodParameters<T>& parameters() const { return p_; }  ///< as given
+  const RodParameters<T>& parameters() const { return given_; }  ///< as given
+  /// The power of two c by which the integrals were brought near 1 (1 unless sqrt(F), |Mz|, |M3|
+  /// or |P| is beyond 2^+-64): roots(), energy(), lambda() and u0() are those of the rod of
+  /// (F / c^2, Mz / c, M3 / c, P / c) in the arc length c s.
+  const T& scale() const { return scale_; }
   const CubicRoots<T>& roots() const { return roots_; }        ///< of the cubic in z
   /// H = (P^2 + M3^2/b + (Mz - M3 z0)^2/(1 - z0^2))/2 + F z0 (eqn 20 at s = 0).
   const T& energy() const { return H_; }
@@ -142,11 +146,19 @@ class ClosedFormRod {
   template <class Integrand>
   T integrate_piecewise(const Integrand& f, const T& s) const;
 
-  RodParameters<T> p_;
+  /// The state at sigma = scale() s of the rod of p_.
+  RodState<T> scaled_state(const T& sigma) const;
+
+  RodParameters<T> given_;   ///< as given
+  RodParameters<T> p_;       ///< F / c^2, Mz / c, M3 / c, P / c (c = scale_), the angles as given
+  T scale_{1};
   CubicRoots<T> roots_;
   T H_, lambda_, u0_;
   T A_, B_;                  ///< (Mz - M3)/2, (Mz + M3)/2; A = 0 when z2 = 1, B = 0 when z1 = -1
   bool signed_at_top_ = false, signed_at_bottom_ = false;  ///< removable poles reached
+  /// Sign of sqrt(1 + z) = sqrt(z2 - z1) sn(u) through z1 = -1: sn(u0) has the sign of u0, which is
+  /// -sign(P), and sin(beta0) >= 0; at z0 = -1 (u0 = 0) it makes beta'(0) = P.
+  T bottom_sign_{1};
   bool stationary_ = false;  ///< z0 at the double root z2 = z3: z = z0 for all s
   T one_minus_n1_;           ///< 1 - n1 = (1 - z2)/(1 - z1), n1 the characteristic of Pi for I1
   T N_{0}, one_minus_N_{0};  ///< A&S 17.7.15's characteristic for I2
@@ -239,7 +251,7 @@ TopPair<T> separatrix_pair(const T& F, const T& a, const T& F_h_minus_one, const
 
 template <class T>
 ClosedFormRod<T>::ClosedFormRod(const RodParameters<T>& parameters)
-    : p_(parameters), modulus_(T(0), T(1)) {
+    : given_(parameters), p_(parameters), modulus_(T(0), T(1)) {
   using std::abs;
   using std::sqrt;
   for (T* x : {&p_.twist_ratio, &p_.F, &p_.Mz, &p_.M3, &p_.P, &p_.z0, &p_.alpha0, &p_.gamma0})
@@ -255,6 +267,24 @@ ClosedFormRod<T>::ClosedFormRod(const RodParameters<T>& parameters)
   require(is_finite(p_.z0) && p_.z0 >= -1 && p_.z0 <= 1, "z0", "must be in [-1, 1]");
   require(is_finite(p_.alpha0), "alpha0", "must be finite");
   require(is_finite(p_.gamma0), "gamma0", "must be finite");
+  given_ = p_;
+  // Scale invariance: the rod of (F c^2, M c, P c) at s / c is the rod of (F, M, P) at s, with
+  // kappa and M times c and R over c. Integrals far from 1 are brought near it by a power of two
+  // (exact), so that the cubic's terms, of degree up to 4 in that size, neither overflow nor
+  // underflow in double (F = 1e300 or all integrals 1e-300 would otherwise give no modulus).
+  {
+    using std::abs;
+    const double size = std::max({std::sqrt(to_double(p_.F)), std::abs(to_double(p_.Mz)),
+                                  std::abs(to_double(p_.M3)), std::abs(to_double(p_.P))});
+    const int exponent = size > 0 ? std::ilogb(size) : 0;
+    if (std::abs(exponent) > 64) {
+      scale_ = T(std::ldexp(1.0, exponent));
+      p_.F = p_.F / scale_ / scale_;
+      p_.Mz /= scale_;
+      p_.M3 /= scale_;
+      p_.P /= scale_;
+    }
+  }
 
   const T &F = p_.F, &Mz = p_.Mz, &M3 = p_.M3, &P = p_.P, &z0 = p_.z0, &b = p_.twist_ratio;
   A_ = (Mz - M3) / 2;
@@ -393,6 +423,7 @@ ClosedFormRod<T>::ClosedFormRod(const RodParameters<T>& parameters)
   // Removable poles: z2 = 1 with A = 0 (or z1 = -1 with B = 0) is reached and passed through.
   signed_at_top_ = (is_zero(A_) && r.one_minus_z2 == 0);
   signed_at_bottom_ = (is_zero(B_) && r.one_plus_z1 == 0);
+  bottom_sign_ = (p_.P > 0) ? T(-1) : T(1);
   if (r.one_minus_z2 == 0) A_ = T(0);  // consistent to rounding: 4A^2 = 2F(1-z1)(1-z2)(z3-1)
   if (r.one_plus_z1 == 0) B_ = T(0);
 
@@ -477,7 +508,7 @@ typename ClosedFormRod<T>::Height ClosedFormRod<T>::height(const JacobiValues<T>
   h.z = (sn2 <= T(0.5)) ? T(r.z1 + r.z2_minus_z1 * sn2) : T(r.z2 - r.z2_minus_z1 * cn2);
   const T sqrt_delta = sqrt(r.z2_minus_z1);
   h.sqrt_one_minus_z = signed_at_top_ ? T(sqrt_delta * j.cn) : T(sqrt(r.one_minus_z2 + r.z2_minus_z1 * cn2));
-  h.sqrt_one_plus_z = signed_at_bottom_ ? T(sqrt_delta * j.sn) : T(sqrt(r.one_plus_z1 + r.z2_minus_z1 * sn2));
+  h.sqrt_one_plus_z = signed_at_bottom_ ? T(bottom_sign_ * sqrt_delta * j.sn) : T(sqrt(r.one_plus_z1 + r.z2_minus_z1 * sn2));
   return h;
 }
 
@@ -566,7 +597,7 @@ RodState<T> ClosedFormRod<T>::frame_state(const T& s, const T& alpha, const Heig
   if (r.z2_minus_z1 > 0) {
     const T sqrt_delta = sqrt(r.z2_minus_z1);
     const T top = signed_at_top_ ? T(1) : T(sqrt_delta * j.cn / h.sqrt_one_minus_z);
-    const T bottom = signed_at_bottom_ ? T(1) : T(sqrt_delta * j.sn / h.sqrt_one_plus_z);
+    const T bottom = signed_at_bottom_ ? bottom_sign_ : T(sqrt_delta * j.sn / h.sqrt_one_plus_z);
     beta_rate = -2 * lambda_ * j.dn * top * bottom;
   }
   const T kappa3 = p_.M3 / p_.twist_ratio;  // = alpha' cos(beta) + gamma' (eqn 2), exactly
@@ -604,10 +635,23 @@ RodState<T> ClosedFormRod<T>::angles_and_frame(const T& s, const Phase& ph) cons
 
 template <class T>
 RodState<T> ClosedFormRod<T>::state(const T& s_in) const {
+  if (!is_finite(s_in)) throw InvalidInput("s", "must be finite");
+  if (scale_ == 1) return scaled_state(s_in);
+  const T sigma = at_working_precision(s_in) * scale_;
+  if (!is_finite(sigma)) throw InvalidInput("s", "s sqrt(F) or s |M| is beyond the range of the working precision");
+  RodState<T> st = scaled_state(sigma);
+  st.s = s_in;
+  st.kappa *= scale_;
+  st.M *= scale_;
+  st.R /= scale_;
+  return st;
+}
+
+template <class T>
+RodState<T> ClosedFormRod<T>::scaled_state(const T& s_in) const {
   using std::cos;
   using std::sin;
   using std::sqrt;
-  if (!is_finite(s_in)) throw InvalidInput("s", "must be finite");
   const T s = at_working_precision(s_in);
   const CubicRoots<T>& r = roots_;
   if (straight()) {
@@ -696,20 +740,20 @@ typename ClosedFormRod<T>::Height ClosedFormRod<T>::height_at(const T& sigma) co
 
 template <class T>
 T ClosedFormRod<T>::alpha_by_quadrature(const T& s) const {
-  return p_.alpha0 + integrate_piecewise([&](const T& sigma) { return alpha_rate(height_at(sigma)); }, s);
+  return p_.alpha0 + integrate_piecewise([&](const T& sigma) { return alpha_rate(height_at(sigma)); }, T(s * scale_));
 }
 
 template <class T>
 T ClosedFormRod<T>::gamma_by_quadrature(const T& s) const {
-  return p_.gamma0 + integrate_piecewise([&](const T& sigma) { return gamma_rate(height_at(sigma)); }, s);
+  return p_.gamma0 + integrate_piecewise([&](const T& sigma) { return gamma_rate(height_at(sigma)); }, T(s * scale_));
 }
 
 template <class T>
 Vec3<T> ClosedFormRod<T>::position_by_quadrature(const T& s) const {
   Vec3<T> R;
   for (int i = 0; i < 3; ++i)
-    R[i] = integrate_piecewise([&](const T& sigma) { return state(sigma).d3[i]; }, s);
-  return R;
+    R[i] = integrate_piecewise([&](const T& sigma) { return scaled_state(sigma).d3[i]; }, T(s * scale_));
+  return R / scale_;
 }
 
 }  // namespace kirchhoff

@@ -19,11 +19,13 @@
 #include <array>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 #include <type_traits>
 #include <vector>
 
 #include "kirchhoff/detail/carlson.hpp"
 #include "kirchhoff/detail/mpfr_fast.hpp"
+#include "kirchhoff/errors.hpp"
 #include "kirchhoff/scalar.hpp"
 
 namespace kirchhoff {
@@ -111,7 +113,13 @@ class EllipticModulus {
     // The period from the double rounding of u / 2K, then corrected at the working precision:
     // within double's epsilon of u = (2j + 1) K the rounding may pick the neighbouring period,
     // and |r| > K would put am(r) past +-pi/2, where the integrals built on cn^2 mirror it.
-    out.period = std::lround(to_double(u / (2 * K_)));
+    // Past 2^52 periods the index is no longer an exact double and r = u - 2 j K keeps no digit
+    // at 53 bits (at more bits, few): refused, never a wrapped-around index.
+    const double periods = to_double(u / (2 * K_));
+    if (!(std::abs(periods) < 0x1p52))
+      throw InvalidInput("s", "the argument lambda s + u0 spans " + std::to_string(periods) +
+                                  " periods of sn, more than 2^52: beyond the reduction to one period");
+    out.period = std::lround(periods);
     out.r = u - 2 * T(static_cast<double>(out.period)) * K_;
     if (out.r > K_) {
       ++out.period;
