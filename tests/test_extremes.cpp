@@ -294,5 +294,194 @@ TEST(ExtremesClosedForm, TwentyFourBitsAgreeWithDouble) {
   }
 }
 
+// ---------------------------------------------------------------------------------------------
+// Boundary-value problems at the extremes (library)
+
+/// A physical hair rod (E = 3.89e10, nu = 0.25, r = 0.005: EI = 19.1), L = 10, clamped with
+/// d3 = (1, 0, 1) / sqrt 2, loaded at the right end by the force (0, 0, -f) and moment (0, m, 0).
+std::string hair_problem(double f, double m, double length = 10) {
+  char text[1024];
+  std::snprintf(text, sizeof text,
+                R"({"kind": "clamped-loaded", "rod": {"young_modulus": 3.89e10, "poisson_ratio": 0.25,
+                   "radius": 0.005, "length": %.17g},
+                   "left": {"position": [0, 0, 0], "d1": [0, 1, 0], "d2": [-0.70710678118654752, 0, 0.70710678118654752]},
+                   "right": {"force": [0, 0, %.17g], "moment": [0, %.17g, 0]}, "solver": {"tolerance": 1e-12}})",
+                length, -f, m);
+  return text;
+}
+
+/// |shooting residual| / the residual's scale max(1/L, |M|/EI, F L/EI) at the solution (rk8pd,
+/// rel. tolerance 1e-12, independent of the closed form).
+double relative_shooting_residual(const BoundaryProblem<double>& problem, const std::vector<double>& x) {
+  Rk8pdOptions o;
+  o.rel_tol = 1e-12;
+  o.abs_tol = 1e-14;
+  const std::vector<double> r = shooting_residual(problem, x, o);
+  double norm = 0;
+  for (double v : r) norm += v * v;
+  return std::sqrt(norm);
+}
+
+/// Forces 0 and 1e-300 to 1e300 (physical units, the planar hair with no end moment): small
+/// forces checked by rk8pd shooting; where F L^2 / EI >= 1e4 the rod follows the separatrix
+/// into the force within a boundary layer of 1 / sqrt(F), and P = -2 sqrt(F) sin(beta0 / 2)
+/// exactly to exp(-sqrt(F) L) (analytic, since rk8pd cannot resolve a layer of 1e-150).
+TEST(ExtremesSolve, ForcesFrom1e-300To1e300) {
+  int right = 0;
+  for (double f : {0.0, 1e-300, 1e-200, 1e-100, 1e-10, 1e-3, 1.0, 1e3, 1e10, 1e100, 1e200, 1e300}) {
+    const ProblemSpec spec = io::parse_problem_text(hair_problem(f, 0));
+    const BoundaryProblem<double> problem(spec);
+    const SolveSummary<double> summary = solve<double>(spec);
+    ASSERT_EQ(summary.status, SolveStatus::Converged) << "f = " << f << ": " << summary.message;
+    const double EI = problem.bending_stiffness(), F = f / EI, L = 10;
+    if (F * L * L < 1e4) {
+      EXPECT_LT(relative_shooting_residual(problem, summary.unknowns), 1e-9 * std::max(1 / L, F * L)) << "f = " << f;
+    } else {
+      const double beta0 = 3 * ScalarTraits<double>::pi() / 4;  // d3L at 135 degrees from the force
+      EXPECT_NEAR(summary.unknowns[1] / std::sqrt(F), -2 * std::sin(beta0 / 2), 1e-10) << "f = " << f;
+      EXPECT_NEAR(summary.unknowns[0] / std::sqrt(F), 0, 1e-10) << "f = " << f;
+    }
+    ++right;
+  }
+  EXPECT_EQ(right, 12);
+}
+
+/// Lengths 1e-6 to 1e6 under loads scaled by the invariance (F L^2 and M L fixed): the same
+/// shape, so M3 L and P L are those of L = 1 (itself checked by rk8pd shooting).
+TEST(ExtremesSolve, LengthsFrom1e-6To1e6) {
+  const auto problem_text = [](double L) {
+    char text[768];
+    std::snprintf(text, sizeof text,
+                  R"({"kind": "clamped-loaded", "rod": {"length": %.17g, "twist_ratio": 0.8},
+                     "left": {"position": [0, 0, 0], "d1": [1, 0, 0], "d2": [0, 1, 0]},
+                     "right": {"force": [%.17g, 0, %.17g], "moment": [%.17g, %.17g, 0]},
+                     "solver": {"tolerance": %.17g}})",
+                  L, 0.3 / (L * L), -0.5 / (L * L), 0.2 / L, 0.1 / L, 1e-12 / L);
+    return std::string(text);
+  };
+  const ProblemSpec unit = io::parse_problem_text(problem_text(1));
+  const SolveSummary<double> reference = solve<double>(unit);
+  ASSERT_EQ(reference.status, SolveStatus::Converged) << reference.message;
+  EXPECT_LT(relative_shooting_residual(BoundaryProblem<double>(unit), reference.unknowns), 1e-10);
+  for (double L : {1e-6, 1e-3, 1e3, 1e6}) {
+    const SolveSummary<double> summary = solve<double>(io::parse_problem_text(problem_text(L)));
+    ASSERT_EQ(summary.status, SolveStatus::Converged) << "L = " << L << ": " << summary.message;
+    for (int j = 0; j < 2; ++j) EXPECT_NEAR(summary.unknowns[j] * L, reference.unknowns[j], 1e-9) << "L = " << L;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// No false success (part 4): unsolvable problems end not-converged with the best residual
+
+const char* const kTooFarPosition = R"({"kind": "clamped-position", "rod": {"length": 1, "twist_ratio": 0.8},
+  "left": {"position": [0, 0, 0], "d1": [1, 0, 0], "d2": [0, 1, 0]},
+  "right": {"position": [0.3, 0, 1.5]}, "tension": 0.5})";
+
+/// The right end 1.53 from the left of a rod of length 1: no root exists, |R(L) - R_R| >= 0.53.
+TEST(NoFalseSuccess, NoRootExists) {
+  const SolveSummary<double> summary = solve<double>(io::parse_problem_text(kTooFarPosition));
+  EXPECT_EQ(summary.status, SolveStatus::NotConverged) << summary.message;
+  EXPECT_GE(to_double(summary.residual_norm), std::hypot(0.3, 1.5) - 1 - 1e-12);
+  EXPECT_TRUE(std::isfinite(to_double(summary.residual_norm)));
+}
+
+std::string paper_with(const std::string& solver) {
+  return R"({"kind": "clamped-loaded", "rod": {"length": 10, "young_modulus": 3.89e10, "poisson_ratio": 0.25,
+    "radius": 0.005}, "left": {"position": [0, 0, 0], "d1": [0, 0, 1], "d2": [1, 0, 0]},
+    "right": {"force": [0, 0, -2.0], "moment": [0, 0, 5.0]}, "start": {"M3": -2.0, "P": -2.0},
+    "solver": )" + solver + "}";
+}
+
+TEST(NoFalseSuccess, TooFewEvaluations) {
+  const SolveSummary<double> summary =
+      solve<double>(io::parse_problem_text(paper_with(R"({"stages": ["simplex", "ceres"], "max_evaluations": 3})")));
+  EXPECT_EQ(summary.status, SolveStatus::NotConverged) << summary.message;
+  EXPECT_EQ(summary.termination, Termination::MaxEvaluations);
+  EXPECT_GT(to_double(summary.residual_norm), 1e-12);
+}
+
+/// 1e-30 in double (rounding floor ~1e-16), and 1e-12 at 24 bits (floor ~1e-7): stalled.
+TEST(NoFalseSuccess, ToleranceBelowThePrecision) {
+  const SolveSummary<double> in_double =
+      solve<double>(io::parse_problem_text(paper_with(R"({"stages": ["simplex", "ceres", "polish"], "tolerance": 1e-30})")));
+  EXPECT_EQ(in_double.status, SolveStatus::NotConverged) << in_double.message;
+  EXPECT_LT(in_double.residual_norm, 1e-13);  // the best residual reached is reported
+  MpfrPrecisionGuard guard(24);
+  const SolveSummary<Mpfr> at_24 =
+      solve<Mpfr>(io::parse_problem_text(paper_with(R"({"stages": ["simplex", "ceres", "polish"], "tolerance": 1e-12})")));
+  EXPECT_EQ(at_24.status, SolveStatus::NotConverged) << at_24.message;
+  EXPECT_LT(to_double(at_24.residual_norm), 1e-4);
+}
+
+/// A start with the moments at 1e7: Levenberg-Marquardt runs away (or stalls), never converged.
+TEST(NoFalseSuccess, DivergingStart) {
+  ProblemSpec spec = io::parse_problem_text(paper_with(R"({"stages": ["ceres"], "divergence_bound": 1e3})"));
+  spec.start = {{"M3", Decimal(900.0)}, {"P", Decimal(-900.0)}};
+  const SolveSummary<double> summary = solve<double>(spec);
+  EXPECT_NE(summary.status, SolveStatus::Converged) << summary.message;
+  EXPECT_GT(to_double(summary.residual_norm), 1e-12);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The program on the same inputs: exit status and the JSON status
+
+struct ProgramRun {
+  int status = -1;
+  nlohmann::json result;
+  std::string error;
+};
+
+class ExtremesProgram : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    directory_ = std::filesystem::temp_directory_path() / ("kirchhoff-test-extremes-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(directory_);
+  }
+  void TearDown() override { std::filesystem::remove_all(directory_); }
+  ProgramRun run(const std::string& command, const std::string& text, const std::string& options = "") {
+    const auto file = directory_ / "problem.json", out = directory_ / "stdout", err = directory_ / "stderr";
+    std::ofstream(file) << text;
+    const std::string line = std::string("'") + KIRCHHOFF_PROGRAM + "' " + command + " '" + file.string() + "' --json " +
+                             options + " >'" + out.string() + "' 2>'" + err.string() + "'";
+    const int raw = std::system(line.c_str());
+    ProgramRun r;
+    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    std::ifstream o(out), e(err);
+    const std::string out_text((std::istreambuf_iterator<char>(o)), {});
+    r.error.assign(std::istreambuf_iterator<char>(e), {});
+    r.result = nlohmann::json::parse(out_text, nullptr, false);
+    return r;
+  }
+  void expect_not_converged(const std::string& text, const std::string& options = "") {
+    const ProgramRun r = run("solve", text, options);
+    EXPECT_EQ(r.status, 1) << text << r.error;
+    ASSERT_TRUE(r.result.is_object()) << r.error;
+    EXPECT_EQ(r.result["status"], "not-converged") << text;
+    ASSERT_TRUE(r.result["residual_norm"].is_number()) << text;
+    EXPECT_GT(r.result["residual_norm"].get<double>(), r.result.value("tolerance", 0.0)) << text;
+  }
+  std::filesystem::path directory_;
+};
+
+TEST_F(ExtremesProgram, UnsolvableProblemsExitOneNotConverged) {
+  expect_not_converged(kTooFarPosition);
+  expect_not_converged(paper_with(R"({"stages": ["simplex", "ceres"], "max_evaluations": 3})"));
+  expect_not_converged(paper_with(R"({"stages": ["simplex", "ceres", "polish"], "tolerance": 1e-30})"));
+  expect_not_converged(paper_with(R"({"stages": ["simplex", "ceres", "polish"], "tolerance": 1e-12})"), "--precision 24");
+}
+
+TEST_F(ExtremesProgram, ExtremeForcesSolveAndTooManyPeriodsIsRefused) {
+  for (double f : {1e-300, 1e300}) {
+    const ProgramRun r = run("solve", hair_problem(f, 0));
+    EXPECT_EQ(r.status, 0) << f << r.error;
+    EXPECT_EQ(r.result["status"], "converged") << f;
+  }
+  const ProgramRun refused = run("eval", R"({"kind": "closed-form", "rod": {"length": 1, "twist_ratio": 0.8},
+    "integrals": {"F": 1e300, "Mz": 0.3, "M3": 0.2, "P": 0.5}, "initial": {"z0": 0.1, "alpha0": 0, "gamma0": 0},
+    "s": [0, 1]})");
+  EXPECT_EQ(refused.status, 2) << refused.error;
+  EXPECT_NE(refused.error.find("periods"), std::string::npos) << refused.error;
+}
+
 }  // namespace
 }  // namespace kirchhoff
