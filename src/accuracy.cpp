@@ -13,6 +13,7 @@ namespace kirchhoff {
 template <class T>
 SolveDigits solve_digits(const BoundaryProblem<T>& problem, const std::vector<T>& x,
                          const BoundaryProblem<Mpfr>& reference, int bits) {
+  using std::abs;
   using std::sqrt;
   SolveDigits digits;
   digits.unknowns.assign(x.size(), 0.0);
@@ -33,6 +34,13 @@ SolveDigits solve_digits(const BoundaryProblem<T>& problem, const std::vector<T>
   Eigen::Matrix<Mpfr, Eigen::Dynamic, 1> rv(r.size());
   for (std::size_t i = 0; i < r.size(); ++i) rv[i] = r[i];
   const Eigen::Matrix<Mpfr, Eigen::Dynamic, 1> dx = J.completeOrthogonalDecomposition().solve(rv);
+  // Far from a root (a stalled solve's local minimum, J near singular) the step lands anywhere,
+  // possibly on a rod coiled so often that its state takes minutes at the reference precision.
+  for (std::size_t j = 0; j < x.size(); ++j)
+    if (!(abs(dx[j]) <= kNearRootStep * std::max<Mpfr>(Mpfr(1), Mpfr(abs(xr[j]))))) {
+      digits.near_root = false;
+      return digits;
+    }
   std::vector<Mpfr> root = xr;
   for (std::size_t j = 0; j < x.size(); ++j) root[j] -= dx[j];
   return solve_digits_against(problem, x, reference, root, bits);

@@ -825,6 +825,17 @@ SolveSummary<T> solve(const BoundaryProblem<T>& problem, const BoundaryProblem<d
   int evaluations = 0;
   finish_summary(out, ok, r, problem.num_unknowns(), options,
                  [&](MatrixT<T>& J) { return detail::jacobian(problem, x, J, evaluations); });
+  if (!ok) {
+    // Why the residual cannot be evaluated there (the closed form's own refusal), once more.
+    try {
+      std::vector<T> again(problem.num_residuals());
+      problem.template residual<T>(x.data(), again.data());
+    } catch (const std::bad_alloc&) {
+      throw;
+    } catch (const std::exception& error) {
+      out.message += std::string(" (") + error.what() + ")";
+    }
+  }
   out.seconds = seconds_since(t0);
   return out;
 }

@@ -126,9 +126,13 @@ struct SolveDigits {
     double fewest() const { return std::min({position, d1, d2, force, moment}); }
   } left, right;
   bool evaluable = false;  ///< false: the reference residual could not be evaluated (all digits 0)
-  /// The fewest digits over the unknowns and both ends (0 when not evaluable).
+  /// false: the Newton step from x exceeds kNearRootStep of max(1, |x_j|) (x is no near-root,
+  /// as where a solve stalled in a local minimum): no estimate, all digits 0, and nothing is
+  /// evaluated at the far point the step would reach.
+  bool near_root = true;
+  /// The fewest digits over the unknowns and both ends (0 when not evaluable or not near a root).
   double fewest() const {
-    double least = evaluable ? std::min(left.fewest(), right.fewest()) : 0;
+    double least = evaluable && near_root ? std::min(left.fewest(), right.fewest()) : 0;
     for (double u : unknowns) least = std::min(least, u);
     return least;
   }
@@ -144,6 +148,9 @@ SolveDigits::End sample_digits(const RodSample<T>& value, const RodSample<Mpfr>&
 /// Estimates the digits of the p-bit solution x of `problem` (bits: its precision) against
 /// `reference`, the same problem at reference_bits(bits); call with the Mpfr precision set to
 /// reference_bits(bits) (MpfrPrecisionGuard). Defined in src/accuracy.cpp for the library's scalars.
+/// The largest Newton correction, relative to max(1, |x_j|), that solve_digits follows.
+inline constexpr double kNearRootStep = 1e-2;
+
 template <class T>
 SolveDigits solve_digits(const BoundaryProblem<T>& problem, const std::vector<T>& x,
                          const BoundaryProblem<Mpfr>& reference, int bits);

@@ -126,12 +126,22 @@ class LoadedModel {
   }
   const std::vector<std::string>& unknown_names() const { return End::unknown_names(degenerate_); }
 
-  /// The straight-rod estimate of the left-end moment, M(0) = M_R + L d3L x F.
+  /// The straight-rod estimate of the left-end moment, M(0) = M_R + l d3L x F with the lever
+  /// l = L; under a tension so strong that the rod turns into the force within a boundary layer
+  /// (sqrt(F) L cos(beta0 / 2) > 100, beta0 the angle from F to d3L), the layer's lever
+  /// l = 1 / (sqrt(F) cos(beta0 / 2)), which makes |P| = 2 sqrt(F) sin(beta0 / 2), the separatrix's.
   std::vector<D> default_start(const RodAtClamp<D>& rod) const {
     using std::atan2;
     using std::cos;
     using std::sin;
-    const Vec3<D> guess = moment_ + rod.length * rod.d3.cross(force_);
+    using std::sqrt;
+    const D F = sqrt(force_.squaredNorm());
+    D lever = rod.length;
+    if (F > 0) {
+      const D cos_half = sqrt(std::max<D>(D(0), (1 + rod.d3.dot(force_) / F) / 2));
+      if (sqrt(F) * rod.length * cos_half > 100) lever = 1 / (sqrt(F) * cos_half);
+    }
+    const Vec3<D> guess = moment_ + lever * rod.d3.cross(force_);
     const D k1 = guess.dot(rod.d1), k2 = guess.dot(rod.d2);
     if (degenerate_) return {k1, k2};
     // P = beta'(0) = kappa1 sin(gamma0) + kappa2 cos(gamma0) (eqn 2 at s = 0, alpha0 = 0).

@@ -319,7 +319,10 @@ ClosedFormRod<T>::ClosedFormRod(const RodParameters<T>& parameters)
     r.F_z3_minus_z1 = r.F_z3_minus_z2 = r.F_z3_minus_one = r.F_z3_plus_one = T(0);
     r.m = T(0);
     r.m1 = T(1);
-    d30_ = Vec3<T>(sqrt(sin2_beta0), T(0), z0);
+    using std::cos;
+    using std::sin;
+    const T sin_beta0 = sqrt(sin2_beta0);  // d3 = (cos alpha0 sin beta0, sin alpha0 sin beta0, z0)
+    d30_ = Vec3<T>(cos(p_.alpha0) * sin_beta0, sin(p_.alpha0) * sin_beta0, z0);
     M0_ = Vec3<T>::Zero();
     return;
   }

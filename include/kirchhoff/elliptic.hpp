@@ -18,6 +18,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -117,8 +118,12 @@ class EllipticModulus {
     // at 53 bits (at more bits, few): refused, never a wrapped-around index.
     const double periods = to_double(u / (2 * K_));
     if (!(std::abs(periods) < 0x1p52))
-      throw InvalidInput("s", "the argument lambda s + u0 spans " + std::to_string(periods) +
-                                  " periods of sn, more than 2^52: beyond the reduction to one period");
+    {
+      char text[160];
+      std::snprintf(text, sizeof text, "lambda s + u0 spans %.3g periods of z, more than 2^52: beyond the reduction to one period",
+                    periods);
+      throw InvalidInput("s", text);
+    }
     out.period = std::lround(periods);
     out.r = u - 2 * T(static_cast<double>(out.period)) * K_;
     if (out.r > K_) {

@@ -132,6 +132,9 @@ nlohmann::ordered_json solve_result_json(const BoundaryProblem<T>& problem, cons
   if (!digits.evaluable)
     warnings.push_back("no digit estimate: the residual cannot be evaluated at the result at " +
                        std::to_string(reference_bits(bits)) + " bits");
+  else if (!digits.near_root)
+    warnings.push_back("no digit estimate: the result is not near a root (the Newton step from it exceeds " +
+                       Decimal(kNearRootStep).text + " of the unknowns)");
   else
     add_few_digits_warnings(warnings, named, bits);
   result["warnings"] = warnings;
