@@ -425,10 +425,10 @@ TEST(NoFalseSuccess, ToleranceBelowThePrecision) {
 }
 
 /// A start past the divergence bound (P = 1e9 against 1e8): the rod would span ~1e10 turns;
-/// it ends diverged (not converged) or failed with the reason, never converged. DISABLED: it did
-/// not finish within minutes (the weak-force position is Taylor-integrated with up to 1e6 steps
-/// per evaluation in ClosedFormRod::state, unbounded by kWeakForceSteps for clamped-loaded).
-TEST(NoFalseSuccess, DISABLED_DivergingStart) {
+/// it ends diverged (not converged) or failed with the reason, never converged. It once ran for
+/// minutes (the weak-force position Taylor-integrated with up to 1e6 steps per evaluation); now a
+/// rod needing more than kWeakForceSteps is refused at once.
+TEST(NoFalseSuccess, DivergingStart) {
   ProblemSpec spec = io::parse_problem_text(paper_with(R"({"stages": ["simplex", "ceres"]})"));
   spec.start = {{"M3", Decimal(0.0)}, {"P", Decimal(1e9)}};
   const SolveSummary<double> summary = solve<double>(spec);

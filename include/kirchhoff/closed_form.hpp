@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <array>
 #include <memory>
+#include <string>
 #include <tuple>
 #include <type_traits>
 #include <vector>
@@ -613,10 +614,21 @@ template <class T>
 Vec3<T> ClosedFormRod<T>::position_by_integration(const T& s) const {
   // For s < 0 the rod run backwards: sigma = -s, d1, -d2, -d3, -M and the force -F satisfy the
   // same equations (kappa changes sign with the direction of travel).
+  using std::abs;
+  using std::sqrt;
   const bool backwards = s < 0;
   const T sign = backwards ? T(-1) : T(1);
+  // About 5 Taylor steps per radian turned (|s| (|M| + sqrt F)); past kWeakForceSteps of them the
+  // rod is refused at once (a wild iterate of a solve, a coiled rod): bounded time per state.
+  const T turned = abs(s) * (sqrt(M0_.squaredNorm()) + sqrt(p_.F));
+  if (!(5 * turned <= T(static_cast<double>(kWeakForceSteps))))
+    throw InvalidInput("s", "the weak-force rod turns " + std::to_string(to_double(turned)) +
+                                " rad by s: more than its Taylor integration's " + std::to_string(kWeakForceSteps) +
+                                " steps allow");
   const RodIvpState<T> start{Vec3<T>::Zero(), d10_, sign * d20_, sign * d30_, sign * M0_};
-  TaylorIvp<T> ivp(Vec3<T>(T(0), T(0), sign * p_.F), p_.twist_ratio);
+  TaylorOptions options;
+  options.max_steps = kWeakForceSteps;
+  TaylorIvp<T> ivp(Vec3<T>(T(0), T(0), sign * p_.F), p_.twist_ratio, options);
   return ivp.integrate(start, {backwards ? T(-s) : s})[0].R;
 }
 

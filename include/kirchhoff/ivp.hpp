@@ -225,6 +225,11 @@ inline void assign_rounded(RodIvpState<T>& dst, const RodIvpState<T>& src) {
 
 }  // namespace detail
 
+/// The most Taylor steps of one weak-force state (BoundaryProblem::states, ClosedFormRod's
+/// position_by_integration): about 5 are needed per radian the rod turns, so a rod coiled past
+/// ~10^4 rad is refused (not evaluable) instead of costing seconds per evaluation.
+inline constexpr long kWeakForceSteps = 50000;
+
 struct TaylorOptions {
   /// Taylor order N; 0 chooses N = ceil(-ln(eps_w)/2) + 2 (Jorba & Zou 2005), eps_w the working
   /// epsilon: 21 for double, 97 at 256 bits (+16 guard bits). The step is h = rho eps_w^(1/N),
