@@ -19,6 +19,27 @@ option(KIRCHHOFF_BUILD_CLI "Build the kirchhoff program" ${PROJECT_IS_TOP_LEVEL}
 option(KIRCHHOFF_BUILD_DOCS "The docs target: the API reference by Doxygen" ${PROJECT_IS_TOP_LEVEL})
 option(KIRCHHOFF_WITH_MPI "Split ensembles (basin, scene) across MPI ranks (OpenMPI), when found" ON)
 
+# Sanitizers over the whole build (every target, tests included), e.g.
+# -DKIRCHHOFF_SANITIZE="address;undefined" (gcc or clang); scripts/check-reliability.sh uses it.
+# UBSan findings abort (-fno-sanitize-recover); suppressions of third-party reports: tests/sanitizer/.
+set(KIRCHHOFF_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address;undefined")
+# libFuzzer targets (tests/fuzz): clang only; every target then has coverage, ASan and UBSan.
+option(KIRCHHOFF_FUZZ "Build the libFuzzer targets of tests/fuzz (clang)" OFF)
+if(KIRCHHOFF_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "KIRCHHOFF_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  set(KIRCHHOFF_SANITIZE "fuzzer-no-link;address;undefined")
+endif()
+if(KIRCHHOFF_SANITIZE)
+  list(JOIN KIRCHHOFF_SANITIZE "," kirchhoff_sanitizers)
+  add_compile_options(-fsanitize=${kirchhoff_sanitizers} -fno-omit-frame-pointer -g1)
+  add_link_options(-fsanitize=${kirchhoff_sanitizers})
+  if("undefined" IN_LIST KIRCHHOFF_SANITIZE)
+    add_compile_options(-fno-sanitize-recover=undefined)
+  endif()
+endif()
+
 include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 
@@ -32,9 +53,14 @@ kirchhoff_import_public_libraries()  # kirchhoff::mpfr, kirchhoff::gmp, kirchhof
 kirchhoff_import_library(arb NAMES flint-arb arb HEADER arb.h PATH_SUFFIX flint)
 kirchhoff_import_library(flint NAMES flint)
 
-# Warnings as errors in the project's own code only.
+# Warnings as errors in the project's own code only (gcc, the compiler of record; the clang
+# fuzz build keeps the warnings but not as errors).
 # -Wno-restrict: GCC 12 false positive inside Boost.Multiprecision's mpfr str() (inlined into our code).
-set(KIRCHHOFF_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wno-psabi -Wno-restrict)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set(KIRCHHOFF_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wno-psabi -Wno-restrict)
+else()
+  set(KIRCHHOFF_WARNINGS -Wall -Wextra -Wpedantic -Wno-psabi)
+endif()
 
 add_subdirectory(src)
 if(KIRCHHOFF_BUILD_CLI)
@@ -44,6 +70,9 @@ endif()
 if(KIRCHHOFF_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(KIRCHHOFF_BUILD_CLI AND (KIRCHHOFF_BUILD_TESTS OR KIRCHHOFF_FUZZ))
+  add_subdirectory(tests/fuzz)
 endif()
 if(KIRCHHOFF_BUILD_BENCH)
   add_subdirectory(bench)

@@ -86,6 +86,10 @@ target_link_libraries(make_reference_states PRIVATE kirchhoff::kirchhoff)
 if(TARGET kirchhoff_ensembles)
   kirchhoff_add_test(test_scene LABEL unit SOURCES test_scene.cpp)
   target_link_libraries(test_scene PRIVATE kirchhoff_ensembles)
+  # The fuzzers' findings (tests/fuzz/regressions) replayed through their targets' bodies.
+  kirchhoff_add_test(test_fuzz_regressions LABEL unit SOURCES test_fuzz_regressions.cpp)
+  target_link_libraries(test_fuzz_regressions PRIVATE kirchhoff_fuzz_targets)
+  target_compile_definitions(test_fuzz_regressions PRIVATE KIRCHHOFF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 
 # Scenes and pictures (tests/scene/check_scene.py): the CLI's files read by VTK's own reader
