@@ -70,6 +70,7 @@ foreach(mode install cmake pkgconfig subdirectory)
     COMMAND ${CMAKE_COMMAND} -DMODE=${mode} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
             -DPREFIX=${package_prefix} -DLIBDIR=${CMAKE_INSTALL_LIBDIR} -DWORK_DIR=${PROJECT_BINARY_DIR}/consumer-${mode}
             -DCXX=${CMAKE_CXX_COMPILER} -DBUILD_TYPE=$<CONFIG> "-DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
+            "-DFLAGS=${KIRCHHOFF_SANITIZE_FLAGS}"
             -P ${CMAKE_CURRENT_SOURCE_DIR}/package/consumer.cmake)
 endforeach()
 set_tests_properties(package_install PROPERTIES LABELS package FIXTURES_SETUP kirchhoff_package)

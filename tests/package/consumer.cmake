@@ -8,7 +8,8 @@
 #                      the headers it includes are none of Ceres, GSL or quadmath;
 #   MODE=subdirectory  examples/consumer with add_subdirectory(SOURCE_DIR).
 # Each builds in a fresh WORK_DIR, runs the consumer (it exits 0 when its solves converge) and
-# fails on any error. Also given: CXX, BUILD_TYPE, LAUNCHER (compiler launcher, may be empty).
+# fails on any error. Also given: CXX, BUILD_TYPE, LAUNCHER (compiler launcher, may be empty),
+# FLAGS (compile and link flags of the consumer: the sanitizers of a KIRCHHOFF_SANITIZE build).
 cmake_minimum_required(VERSION 3.25)
 
 function(run)
@@ -40,6 +41,10 @@ file(REMOVE_RECURSE ${WORK_DIR})
 file(MAKE_DIRECTORY ${WORK_DIR})
 set(configure ${CMAKE_COMMAND} -S ${consumer_source} -B ${WORK_DIR} -DCMAKE_BUILD_TYPE=${BUILD_TYPE}
               -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_CXX_COMPILER_LAUNCHER=${LAUNCHER})
+if(FLAGS)
+  list(JOIN FLAGS " " flags_text)
+  list(APPEND configure "-DCMAKE_CXX_FLAGS=${flags_text}")
+endif()
 if(MODE STREQUAL "cmake")
   run(${configure} -DCMAKE_PREFIX_PATH=${PREFIX})
   run(${CMAKE_COMMAND} --build ${WORK_DIR})
@@ -60,7 +65,7 @@ elseif(MODE STREQUAL "pkgconfig")
   if(headers MATCHES "[^ ]*(/ceres/|/gsl/|quadmath|float128)[^ ]*")
     message(FATAL_ERROR "<kirchhoff/kirchhoff.hpp> includes ${CMAKE_MATCH_0}")
   endif()
-  run(${CXX} -std=c++20 -pedantic -Wall -Wextra -Werror -Wno-restrict -O3 ${cflags} ${consumer_source}/main.cpp
+  run(${CXX} -std=c++20 -pedantic -Wall -Wextra -Werror -Wno-restrict -O3 ${FLAGS} ${cflags} ${consumer_source}/main.cpp
       -o ${WORK_DIR}/consumer ${libs} -Wl,-rpath,${PREFIX}/${LIBDIR})
 else()
   message(FATAL_ERROR "MODE must be install, cmake, pkgconfig or subdirectory, not '${MODE}'")
