@@ -35,13 +35,13 @@ bool refused_cleanly(const char* what, Body&& body) {
 }
 
 template <class T>
-void require_finite(const T& x, const std::string& what) {
+void expect_finite(const T& x, const std::string& what) {
   if (!is_finite(x)) defect(what + " is not finite: " + Decimal(to_double(x)).text);
 }
 
 template <class T>
-void require_finite(const Vec3<T>& v, const std::string& what) {
-  for (int i = 0; i < 3; ++i) require_finite(v[i], what + "[" + std::to_string(i) + "]");
+void expect_finite_vector(const Vec3<T>& v, const std::string& what) {
+  for (int i = 0; i < 3; ++i) expect_finite(v[i], what + "[" + std::to_string(i) + "]");
 }
 
 }  // namespace
@@ -65,7 +65,7 @@ void reader(const std::uint8_t* data, std::size_t size) {
     // The first few points (the closed_form target explores states).
     for (std::size_t i = 0; i < spec.s.size() && i < 4; ++i) {
       const RodState<double> st = rod.state(to_scalar<double>(spec.s[i]));
-      require_finite(st.R, "eval R");
+      expect_finite_vector(st.R, "eval R");
     }
   });
   refused_cleanly("parse_scene", [&] {
@@ -84,10 +84,10 @@ template <class T>
 void check_state(const RodState<T>& st) {
   for (const auto& [value, name] : {std::pair{&st.z, "z"}, {&st.alpha, "alpha"}, {&st.beta, "beta"},
                                     {&st.gamma, "gamma"}, {&st.one_minus_z, "1 - z"}, {&st.one_plus_z, "1 + z"}})
-    require_finite(*value, std::string("state ") + name);
+    expect_finite(*value, std::string("state ") + name);
   for (const auto& [value, name] : {std::pair{&st.kappa, "kappa"}, {&st.d1, "d1"}, {&st.d2, "d2"}, {&st.d3, "d3"},
                                     {&st.M, "M"}, {&st.R, "R"}})
-    require_finite(*value, std::string("state ") + name);
+    expect_finite_vector(*value, std::string("state ") + name);
 }
 
 template <class T>
@@ -200,8 +200,8 @@ void check_solve(const BoundaryProblem<T>& problem, const BoundaryProblem<double
     defect("solve refused a validated problem with valid options");
   if (summary.status != SolveStatus::Converged) return;
   // A converged verdict: a finite result whose residual, recomputed here, meets the tolerance.
-  for (std::size_t i = 0; i < summary.unknowns.size(); ++i) require_finite(summary.unknowns[i], "converged unknown");
-  require_finite(summary.residual_norm, "converged residual norm");
+  for (std::size_t i = 0; i < summary.unknowns.size(); ++i) expect_finite(summary.unknowns[i], "converged unknown");
+  expect_finite(summary.residual_norm, "converged residual norm");
   if (!(summary.residual_norm <= options.tolerance)) defect("converged with |r| above the tolerance");
   std::vector<T> r;
   if (!detail::try_residual(problem, summary.unknowns, r)) defect("converged where the residual cannot be evaluated");
