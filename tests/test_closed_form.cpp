@@ -380,5 +380,41 @@ TEST(ClosedForm, BadParametersNameTheField) {
   EXPECT_THROW(ClosedFormRod<double>(good).state(std::nan("")), InvalidInput);
 }
 
+/// What the closed_form fuzzer found (tests/fuzz/regressions/closed_form): parameters or an s
+/// whose terms over- or underflow double are refused with the field named, never a NaN state,
+/// an undefined period count or a million-step integration.
+TEST(ClosedForm, FuzzFindingsAreRefused) {
+  const auto field_of = [](const RodParameters<double>& p, double s) {
+    try {
+      const RodState<double> st = ClosedFormRod<double>(p).state(s);
+      return std::string(std::isfinite(st.R[0]) && std::isfinite(st.gamma) ? "finite" : "NaN");
+    } catch (const InvalidInput& e) {
+      return e.field();
+    }
+  };
+  const RodParameters<double> paper{0.8, 0.1047394998, -0.2618487496, -0.2583, -0.374, 0, 0, 0};
+  EXPECT_EQ(field_of(paper, 10), "finite");
+  // s = -2e29: u / 2K beyond 2^63 made lround's period count overflow (UB); beyond 2^52 periods
+  // no digit of the phase is left.
+  EXPECT_EQ(field_of(paper, -1.9807070851711575e+29), "s");
+  EXPECT_EQ(field_of(paper, 1e13), "finite");  // ~10^12 periods: still below K / eps
+  // The rod refused ("integrals") or its state at s ("s"), whichever sees the overflow first.
+  const auto refused = [&](const RodParameters<double>& p, double s) {
+    const std::string field = field_of(p, s);
+    return field == "integrals" || field == "s";
+  };
+  // F = 1.2e-307 (M = P = 0): m + m1 != 1 after underflow (EllipticModulus threw domain_error).
+  EXPECT_EQ(field_of({0.8, 1.2371057213751297e-307, 0, 0, 0, 0, 0, 0}, 0), "integrals");
+  // b = 4.9e-310: gamma' = (1/b - 1) M3 overflows (gamma was -inf).
+  EXPECT_TRUE(refused({4.9274961795422707e-310, 0.0468, -0.33, -0.1988, -0.9256, 0.9112, -1.556, -2.026}, 0.5));
+  // Mz = 1.2e29 with F = 0.13 (weak force): the Taylor series overflowed (runtime_error before).
+  EXPECT_TRUE(refused({0.836, 0.1311, 1.2474440969905429e+29, 4.9e-304, 0, 0, 0, 0}, 0));
+  // Mz = -1.4e292: the roots overflow (EllipticModulus threw domain_error).
+  EXPECT_TRUE(refused({0.559, 0.924, -1.3686882761689551e+292, -486539264, 0, 0, 0, 0}, 0));
+  // Weak force far along s: past kWeakForceSteps Taylor steps, refused instead of ~1e6 steps.
+  // (F s 1000 < |M|: the weak-force regime; ~5 |M| s = 5e6 steps would be needed.)
+  EXPECT_EQ(field_of({0.8, 1e-12, 1, 0.5, 0, 0, 0, 0}, 1e6), "s");
+}
+
 }  // namespace
 }  // namespace kirchhoff

@@ -383,8 +383,6 @@ void validate_rod(const Rod<T>& rod) {
   positive(rod.bending_stiffness, "rod.bending_stiffness");
 }
 
-/// The most Taylor steps of one weak-force state (BoundaryProblem::states).
-inline constexpr long kWeakForceSteps = 50000;
 
 /// A boundary-value problem in the scalar D, validated, with one model per kind: its unknowns,
 /// default start, residual (for any S: D, or ceres::Jet for derivatives) and the solved rod

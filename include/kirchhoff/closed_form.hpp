@@ -13,6 +13,8 @@
 #include <algorithm>
 #include <array>
 #include <memory>
+#include <stdexcept>
+#include <string>
 #include <tuple>
 #include <type_traits>
 #include <vector>
@@ -86,10 +88,13 @@ template <class T>
 class ClosedFormRod {
  public:
   /// Throws InvalidInput naming the parameter ("F", "twist_ratio", "z0", ...) for non-finite
-  /// numbers, b <= 0, F < 0, |z0| > 1.
+  /// numbers, b <= 0, F < 0, |z0| > 1, and InvalidInput("integrals", ...) for parameters whose
+  /// terms over- or underflow T (no finite rod: |M|, |P| near sqrt of T's largest, b near 0).
   explicit ClosedFormRod(const RodParameters<T>& parameters);
 
-  /// The state at s (any real s; s < 0 continues the rod backwards).
+  /// The state at s (any real s; s < 0 continues the rod backwards); every number finite, else
+  /// InvalidInput("s", ...): s not finite, a phase with no digit left (|u| eps > K), a weak-force
+  /// position past kWeakForceSteps, or a state that overflows T.
   RodState<T> state(const T& s) const;
   /// States at many s, each O(1).
   std::vector<RodState<T>> states(const std::vector<T>& s) const;
@@ -133,6 +138,10 @@ class ClosedFormRod {
   RodState<T> stationary_frame(const T& s) const;
   /// R(s) by the Taylor integration of the whole state from s = 0 (the weak-force regime).
   Vec3<T> position_by_integration(const T& s) const;
+  /// The constructor's work after its checks of the parameters.
+  void initialise();
+  /// state(s) before its check that every number is finite.
+  RodState<T> unchecked_state(const T& s) const;
   RodState<T> frame_state(const T& s, const T& alpha, const Height& h, const T& gamma,
                           const JacobiValues<T>& j) const;
   T alpha_rate(const Height& h) const;
@@ -168,6 +177,10 @@ bool weak_force_regime(const T& F, const T& moment_norm, const T& s) {
   using std::abs;
   return F == 0 || F * std::max<T>(T(1), T(abs(s))) * 1000 < moment_norm;
 }
+
+/// The most Taylor steps of one weak-force state (ClosedFormRod::state, BoundaryProblem::states):
+/// about 5 |M| |s| are needed, so |M| |s| <~ 10^4; further is refused instead of costing seconds.
+inline constexpr long kWeakForceSteps = 50000;
 
 namespace detail {
 
@@ -240,6 +253,22 @@ TopPair<T> separatrix_pair(const T& F, const T& a, const T& F_h_minus_one, const
 template <class T>
 ClosedFormRod<T>::ClosedFormRod(const RodParameters<T>& parameters)
     : p_(parameters), modulus_(T(0), T(1)) {
+  // Parameters whose terms over- or underflow T end in a modulus or a Carlson argument out of
+  // its domain, or in non-finite roots or energy: refused, never NaN states (found by fuzzing).
+  const char* const out_of_range = "the closed form over- or underflows at this precision (|Mz|, |M3|, |P| "
+                                   "near the square root of the largest number, F near it, or b near 0)";
+  try {
+    initialise();
+  } catch (const std::domain_error&) {
+    throw InvalidInput("integrals", out_of_range);
+  }
+  bool finite = is_finite(H_) && is_finite(lambda_) && is_finite(u0_) && is_finite(roots_.m) && is_finite(roots_.m1);
+  for (int i = 0; i < 3; ++i) finite = finite && is_finite(M0_[i]) && is_finite(d30_[i]);
+  if (!finite) throw InvalidInput("integrals", out_of_range);
+}
+
+template <class T>
+void ClosedFormRod<T>::initialise() {
   using std::abs;
   using std::sqrt;
   for (T* x : {&p_.twist_ratio, &p_.F, &p_.Mz, &p_.M3, &p_.P, &p_.z0, &p_.alpha0, &p_.gamma0})
@@ -582,8 +611,15 @@ Vec3<T> ClosedFormRod<T>::position_by_integration(const T& s) const {
   const bool backwards = s < 0;
   const T sign = backwards ? T(-1) : T(1);
   const RodIvpState<T> start{Vec3<T>::Zero(), d10_, sign * d20_, sign * d30_, sign * M0_};
-  TaylorIvp<T> ivp(Vec3<T>(T(0), T(0), sign * p_.F), p_.twist_ratio);
-  return ivp.integrate(start, {backwards ? T(-s) : s})[0].R;
+  TaylorOptions options;
+  options.max_steps = kWeakForceSteps;
+  TaylorIvp<T> ivp(Vec3<T>(T(0), T(0), sign * p_.F), p_.twist_ratio, options);
+  try {
+    return ivp.integrate(start, {backwards ? T(-s) : s})[0].R;
+  } catch (const std::runtime_error& error) {  // kWeakForceSteps reached, or the series overflowed
+    throw InvalidInput("s", std::string("the weak-force position is not integrable to this s (at most ") +
+                                std::to_string(kWeakForceSteps) + " Taylor steps): " + error.what());
+  }
 }
 
 template <class T>
@@ -603,7 +639,18 @@ RodState<T> ClosedFormRod<T>::angles_and_frame(const T& s, const Phase& ph) cons
 }
 
 template <class T>
-RodState<T> ClosedFormRod<T>::state(const T& s_in) const {
+RodState<T> ClosedFormRod<T>::state(const T& s) const {
+  RodState<T> st = unchecked_state(s);
+  bool finite = is_finite(st.z) && is_finite(st.alpha) && is_finite(st.beta) && is_finite(st.gamma) &&
+                is_finite(st.one_minus_z) && is_finite(st.one_plus_z);
+  for (const Vec3<T>* v : {&st.kappa, &st.d1, &st.d2, &st.d3, &st.M, &st.R})
+    for (int i = 0; i < 3; ++i) finite = finite && is_finite((*v)[i]);
+  if (!finite) throw InvalidInput("s", "the state at this s over- or underflows at this precision");
+  return st;
+}
+
+template <class T>
+RodState<T> ClosedFormRod<T>::unchecked_state(const T& s_in) const {
   using std::cos;
   using std::sin;
   using std::sqrt;
@@ -623,7 +670,14 @@ RodState<T> ClosedFormRod<T>::state(const T& s_in) const {
     RZ = r.z2 * s;
   } else {
     // R_Z = z1 s + (z2 - z1)/lambda [D(am u) - D(am u0)]; across Z from M + R x F = M(0) below.
-    const Phase ph = phase(lambda_ * s + u0_);
+    const T u = lambda_ * s + u0_;
+    // u reduced by 2K keeps no digit once |u| eps > K (and its period count overflows beyond).
+    using std::abs;
+    if (modulus_.periodic() && !(abs(u) * ScalarTraits<T>::epsilon() <= modulus_.K()))
+      throw InvalidInput("s", "lambda |s| is beyond K / epsilon (more than 2^" +
+                                  std::to_string(ScalarTraits<T>::bits() - 1) +
+                                  " periods): no digit of the phase is left at this precision");
+    const Phase ph = phase(u);
     st = angles_and_frame(s, ph);
     RZ = r.z1 * s + r.z2_minus_z1 * (ph.D - phase0_.D) / lambda_;
   }

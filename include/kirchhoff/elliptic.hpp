@@ -111,7 +111,10 @@ class EllipticModulus {
     // The period from the double rounding of u / 2K, then corrected at the working precision:
     // within double's epsilon of u = (2j + 1) K the rounding may pick the neighbouring period,
     // and |r| > K would put am(r) past +-pi/2, where the integrals built on cn^2 mirror it.
-    out.period = std::lround(to_double(u / (2 * K_)));
+    const double periods = to_double(u / (2 * K_));
+    // A period count beyond 2^62 would overflow the long (and r has no digit left long before).
+    if (!(std::abs(periods) < 0x1p62)) throw std::domain_error("EllipticModulus::reduce: |u| / 2K beyond 2^62");
+    out.period = std::lround(periods);
     out.r = u - 2 * T(static_cast<double>(out.period)) * K_;
     if (out.r > K_) {
       ++out.period;

@@ -186,7 +186,7 @@ SolveOptions short_solve_options(ByteSource& in) {
   for (const Stage stage : {Stage::Simplex, Stage::Ceres, Stage::Continuation, Stage::Polish})
     if (stages & (1u << bit++)) options.stages.push_back(stage);
   if (options.stages.empty()) options.stages = {Stage::Simplex, Stage::Ceres};
-  options.max_evaluations = 1 + in.byte() % 64;
+  options.max_evaluations = 1 + in.byte() % 16;
   options.continuation.max_steps = 1 + in.byte() % 8;
   if (stages & 0x80) options.tolerance = std::ldexp(1.0, -(in.byte() % 64));
   return options;

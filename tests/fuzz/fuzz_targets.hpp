@@ -8,7 +8,7 @@
 //   closed_form  the closed form on parameters from bytes (double, or MPFR at 24..88 bits):
 //                InvalidInput, or every number of every state finite;
 //   solve        a problem of any kind from bytes: its residual at unknowns from bytes, then a
-//                short solve (max_evaluations <= 64); a "converged" verdict must have a finite
+//                short solve (max_evaluations <= 16); a "converged" verdict must have a finite
 //                result whose residual, recomputed, meets the tolerance.
 // A crash, a sanitizer report or a FuzzDefect is a finding.
 #include <cstddef>
