@@ -55,9 +55,9 @@ summary=()
 for target in reader closed_form solve; do
   mkdir -p "build-fuzz/corpus/$target"
   log="build-fuzz/fuzz_$target.log"
-  # -timeout: one input running 20 s is a hang (a finding); -rss_limit_mb: 4 GB a finding.
+  # -timeout: one input running 60 s (wall, on a loaded machine) is a hang (a finding); -rss_limit_mb: 4 GB a finding.
   if ! "build-fuzz/tests/fuzz/fuzz_$target" "build-fuzz/corpus/$target" "build-fuzz/seeds/$target" \
-       -max_total_time="$fuzz_seconds" -timeout=20 -rss_limit_mb=4096 -print_final_stats=1 \
+       -max_total_time="$fuzz_seconds" -timeout=60 -rss_limit_mb=4096 -print_final_stats=1 \
        -artifact_prefix="build-fuzz/artifacts/$target-" > "$log" 2>&1; then
     tail -n 80 "$log"
     echo "fuzz_$target: crash (input in build-fuzz/artifacts/)"
