@@ -19,6 +19,40 @@ option(KIRCHHOFF_BUILD_CLI "Build the kirchhoff program" ${PROJECT_IS_TOP_LEVEL}
 option(KIRCHHOFF_BUILD_DOCS "The docs target: the API reference by Doxygen" ${PROJECT_IS_TOP_LEVEL})
 option(KIRCHHOFF_WITH_MPI "Split ensembles (basin, scene) across MPI ranks (OpenMPI), when found" ON)
 
+# Sanitizers over the whole build (every target, tests included), e.g.
+# -DKIRCHHOFF_SANITIZE="address;undefined" (gcc or clang); scripts/check-reliability.sh uses it.
+# UBSan findings abort (-fno-sanitize-recover); suppressions of third-party reports: tests/sanitizer/.
+set(KIRCHHOFF_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address;undefined")
+# libFuzzer targets (tests/fuzz): clang only; every target then has coverage, ASan and UBSan.
+option(KIRCHHOFF_FUZZ "Build the libFuzzer targets of tests/fuzz (clang)" OFF)
+if(KIRCHHOFF_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "KIRCHHOFF_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  set(KIRCHHOFF_SANITIZE "fuzzer-no-link;address;undefined")
+endif()
+# clang (the fuzz build) has __float128 but neither GCC's <quadmath.h> on its include path nor
+# Boost.Math's float128 switch (set for GCC only): both given here, so that the library is the
+# same code, Binary128 included, under either compiler.
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  execute_process(COMMAND gcc -print-file-name=include OUTPUT_VARIABLE gcc_include OUTPUT_STRIP_TRAILING_WHITESPACE)
+  find_file(KIRCHHOFF_QUADMATH_H quadmath.h PATHS ${gcc_include} NO_DEFAULT_PATH REQUIRED)
+  file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/quadmath-include)
+  file(CREATE_LINK ${KIRCHHOFF_QUADMATH_H} ${PROJECT_BINARY_DIR}/quadmath-include/quadmath.h SYMBOLIC)
+  include_directories(SYSTEM ${PROJECT_BINARY_DIR}/quadmath-include)
+  add_compile_definitions(BOOST_MATH_USE_FLOAT128)
+endif()
+if(KIRCHHOFF_SANITIZE)
+  list(JOIN KIRCHHOFF_SANITIZE "," kirchhoff_sanitizers)
+  # -g1: line tables for the reports' stack traces, at little compile time.
+  set(KIRCHHOFF_SANITIZE_FLAGS -fsanitize=${kirchhoff_sanitizers} -fno-omit-frame-pointer -g1)
+  if("undefined" IN_LIST KIRCHHOFF_SANITIZE)
+    list(APPEND KIRCHHOFF_SANITIZE_FLAGS -fno-sanitize-recover=undefined)
+  endif()
+  add_compile_options(${KIRCHHOFF_SANITIZE_FLAGS})
+  add_link_options(-fsanitize=${kirchhoff_sanitizers})
+endif()
+
 include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 
@@ -32,9 +66,14 @@ kirchhoff_import_public_libraries()  # kirchhoff::mpfr, kirchhoff::gmp, kirchhof
 kirchhoff_import_library(arb NAMES flint-arb arb HEADER arb.h PATH_SUFFIX flint)
 kirchhoff_import_library(flint NAMES flint)
 
-# Warnings as errors in the project's own code only.
+# Warnings as errors in the project's own code only (gcc, the compiler of record; the clang
+# fuzz build keeps the warnings but not as errors).
 # -Wno-restrict: GCC 12 false positive inside Boost.Multiprecision's mpfr str() (inlined into our code).
-set(KIRCHHOFF_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wno-psabi -Wno-restrict)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set(KIRCHHOFF_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wno-psabi -Wno-restrict)
+else()
+  set(KIRCHHOFF_WARNINGS -Wall -Wextra -Wpedantic -Wno-psabi)
+endif()
 
 add_subdirectory(src)
 if(KIRCHHOFF_BUILD_CLI)
@@ -44,6 +83,9 @@ endif()
 if(KIRCHHOFF_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(KIRCHHOFF_BUILD_CLI AND (KIRCHHOFF_BUILD_TESTS OR KIRCHHOFF_FUZZ))
+  add_subdirectory(tests/fuzz)
 endif()
 if(KIRCHHOFF_BUILD_BENCH)
   add_subdirectory(bench)
