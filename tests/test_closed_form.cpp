@@ -403,14 +403,22 @@ TEST(ClosedForm, FuzzFindingsAreRefused) {
     const std::string field = field_of(p, s);
     return field == "integrals" || field == "s";
   };
+  // Found before the integrals were brought near 1 by a power of two (test_extremes): these threw
+  // domain_error or runtime_error, or gave -inf. Now each is answered (a finite state; at s = 0
+  // the rod's own start, R = 0) or refused naming the field, never a NaN.
+  const auto answered_or_refused = [&](const RodParameters<double>& p, double s) {
+    const std::string field = field_of(p, s);
+    if (field == "finite" && s == 0) return ClosedFormRod<double>(p).state(0).R.norm() == 0;
+    return field == "finite" || field == "integrals" || field == "s";
+  };
   // F = 1.2e-307 (M = P = 0): m + m1 != 1 after underflow (EllipticModulus threw domain_error).
-  EXPECT_EQ(field_of({0.8, 1.2371057213751297e-307, 0, 0, 0, 0, 0, 0}, 0), "integrals");
+  EXPECT_TRUE(answered_or_refused({0.8, 1.2371057213751297e-307, 0, 0, 0, 0, 0, 0}, 0));
   // b = 4.9e-310: gamma' = (1/b - 1) M3 overflows (gamma was -inf).
   EXPECT_TRUE(refused({4.9274961795422707e-310, 0.0468, -0.33, -0.1988, -0.9256, 0.9112, -1.556, -2.026}, 0.5));
   // Mz = 1.2e29 with F = 0.13 (weak force): the Taylor series overflowed (runtime_error before).
-  EXPECT_TRUE(refused({0.836, 0.1311, 1.2474440969905429e+29, 4.9e-304, 0, 0, 0, 0}, 0));
-  // Mz = -1.4e292: the roots overflow (EllipticModulus threw domain_error).
-  EXPECT_TRUE(refused({0.559, 0.924, -1.3686882761689551e+292, -486539264, 0, 0, 0, 0}, 0));
+  EXPECT_TRUE(answered_or_refused({0.836, 0.1311, 1.2474440969905429e+29, 4.9e-304, 0, 0, 0, 0}, 0));
+  // Mz = -1.4e292: the roots overflowed (EllipticModulus threw domain_error).
+  EXPECT_TRUE(answered_or_refused({0.559, 0.924, -1.3686882761689551e+292, -486539264, 0, 0, 0, 0}, 0));
   // Weak force far along s: past kWeakForceSteps Taylor steps, refused instead of ~1e6 steps.
   // (F s 1000 < |M|: the weak-force regime; ~5 |M| s = 5e6 steps would be needed.)
   EXPECT_EQ(field_of({0.8, 1e-12, 1, 0.5, 0, 0, 0, 0}, 1e6), "s");

@@ -140,9 +140,9 @@ double report(const std::string& name, const std::map<ProblemKind, Tally>& tally
 TEST(Robustness, RandomProblemsOfEveryKindFromTheDefaultStart) {
   const double local = report("simplex, ceres", run_random_problems({Stage::Simplex, Stage::Ceres}));
   const double best = report("default (+ continuation)", run_random_problems(SolveOptions{}.stages));
-  // The README's figures: 137 of 160 (85.6 %) by the local stages, 154 of 160 (96.2 %) by the
+  // The README's figures: 140 of 160 (87.5 %) by the local stages, 154 of 160 (96.2 %) by the
   // default pipeline; the default must never solve fewer than the local stages alone.
-  EXPECT_GE(local, 137.0 / 160 - 1e-12);
+  EXPECT_GE(local, 140.0 / 160 - 1e-12);
   EXPECT_GE(best, 154.0 / 160 - 1e-12);
   EXPECT_GE(best, local);
 }
