@@ -15,12 +15,19 @@ target_compile_options(kirchhoff_test_support PRIVATE ${KIRCHHOFF_WARNINGS})
 
 # kirchhoff_add_test(NAME LABEL label SOURCES a.cpp ...): one GoogleTest binary, its tests
 # discovered and labelled (unit, slow, mpfr) so that `ctest -L unit` runs the quick ones.
+# With PROGRAM, the test also runs the program: KIRCHHOFF_PROGRAM (its path) and
+# KIRCHHOFF_EXAMPLES (examples/) are defined and the program is built first.
 function(kirchhoff_add_test name)
-  cmake_parse_arguments(ARG "" "LABEL" "SOURCES" ${ARGN})
+  cmake_parse_arguments(ARG "PROGRAM" "LABEL" "SOURCES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE kirchhoff_test_support GTest::gtest_main)
   target_compile_options(${name} PRIVATE ${KIRCHHOFF_WARNINGS})
   gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} DISCOVERY_TIMEOUT 60)
+  if(ARG_PROGRAM)
+    target_compile_definitions(${name} PRIVATE KIRCHHOFF_PROGRAM="$<TARGET_FILE:kirchhoff_cli>"
+                               KIRCHHOFF_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
+    add_dependencies(${name} kirchhoff_cli)
+  endif()
 endfunction()
 
 kirchhoff_add_test(test_scalar LABEL unit SOURCES test_scalar.cpp)
@@ -44,25 +51,17 @@ if(TARGET kirchhoff_precision)
   target_link_libraries(test_precision_study PRIVATE kirchhoff_precision)
 endif()
 if(TARGET kirchhoff_io)
-  kirchhoff_add_test(test_io LABEL unit SOURCES test_io.cpp)
+  kirchhoff_add_test(test_io LABEL unit PROGRAM SOURCES test_io.cpp)
   target_link_libraries(test_io PRIVATE kirchhoff_io)
-  target_compile_definitions(test_io PRIVATE KIRCHHOFF_PROGRAM="$<TARGET_FILE:kirchhoff_cli>"
-                                            KIRCHHOFF_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
-  add_dependencies(test_io kirchhoff_cli)
 endif()
 
 if(TARGET kirchhoff_ensembles)
-  kirchhoff_add_test(test_ensembles LABEL unit SOURCES test_ensembles.cpp)
+  kirchhoff_add_test(test_ensembles LABEL unit PROGRAM SOURCES test_ensembles.cpp)
   target_link_libraries(test_ensembles PRIVATE kirchhoff_ensembles)
-  target_compile_definitions(test_ensembles PRIVATE KIRCHHOFF_PROGRAM="$<TARGET_FILE:kirchhoff_cli>"
-                             KIRCHHOFF_EXAMPLES="${PROJECT_SOURCE_DIR}/examples"
+  target_compile_definitions(test_ensembles PRIVATE
                              $<$<BOOL:${KIRCHHOFF_HAVE_MPI}>:KIRCHHOFF_MPIEXEC="${MPIEXEC_EXECUTABLE}">)
-  add_dependencies(test_ensembles kirchhoff_cli)
-  kirchhoff_add_test(test_continuation LABEL mpfr SOURCES test_continuation.cpp)
+  kirchhoff_add_test(test_continuation LABEL mpfr PROGRAM SOURCES test_continuation.cpp)
   target_link_libraries(test_continuation PRIVATE kirchhoff_ensembles)
-  target_compile_definitions(test_continuation PRIVATE KIRCHHOFF_PROGRAM="$<TARGET_FILE:kirchhoff_cli>"
-                             KIRCHHOFF_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
-  add_dependencies(test_continuation kirchhoff_cli)
 endif()
 
 # The package as users take it (tests/package/consumer.cmake, examples/consumer): a fresh install
@@ -126,9 +125,6 @@ endif()
 
 # Extremes of valid input and no false success (issue 10): the library and the program.
 if(TARGET kirchhoff_io)
-  kirchhoff_add_test(test_extremes LABEL unit SOURCES test_extremes.cpp)
+  kirchhoff_add_test(test_extremes LABEL unit PROGRAM SOURCES test_extremes.cpp)
   target_link_libraries(test_extremes PRIVATE kirchhoff_io)
-  target_compile_definitions(test_extremes PRIVATE KIRCHHOFF_PROGRAM="$<TARGET_FILE:kirchhoff_cli>"
-                                                  KIRCHHOFF_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
-  add_dependencies(test_extremes kirchhoff_cli)
 endif()

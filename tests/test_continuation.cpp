@@ -22,6 +22,7 @@
 #include "kirchhoff/errors.hpp"
 #include "kirchhoff/paper_example.hpp"
 #include "scalar_dispatch.hpp"
+#include "support/program.hpp"
 
 namespace kirchhoff::ensembles {
 namespace {
@@ -234,29 +235,16 @@ TEST(Continuation, ThePositiveRootAtThirtyIsReachedThroughTheFoldFromTheDefaultS
 namespace kirchhoff::ensembles {
 namespace {
 
-/// Runs the program with `arguments` in `folder` (stdout and stderr kept there); its exit status.
+using test_program::read;
+
 int run_program(const std::string& arguments, const std::filesystem::path& folder) {
-  const std::string command = std::string("cd '") + folder.string() + "' && '" + KIRCHHOFF_PROGRAM + "' " + arguments +
-                              " >stdout 2>stderr";
-  const int raw = std::system(command.c_str());
-  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return test_program::run_in(KIRCHHOFF_PROGRAM, arguments, folder);
 }
 
-std::string read(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
+/// The tests' folder, as `folder.path`.
 struct Folder {
-  std::filesystem::path path =
-      std::filesystem::temp_directory_path() / ("kirchhoff-continue-" + std::to_string(::getpid()));
-  Folder() {
-    std::filesystem::remove_all(path);
-    std::filesystem::create_directories(path);
-  }
-  ~Folder() { std::filesystem::remove_all(path); }
+  test_program::TemporaryFolder temporary{"kirchhoff-continue"};
+  const std::filesystem::path& path = temporary.path();
 };
 
 const std::string kPaper20 = std::string(KIRCHHOFF_EXAMPLES) + "/paper_L20.json";

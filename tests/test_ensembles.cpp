@@ -20,32 +20,15 @@
 
 #include "ensembles/basin.hpp"
 #include "ensembles/runner.hpp"
+#include "support/program.hpp"
 #include "io/problem_io.hpp"
 #include "kirchhoff/paper_example.hpp"
 
 namespace kirchhoff::ensembles {
 namespace {
 
-class TemporaryFolder {
- public:
-  explicit TemporaryFolder(const std::string& name)
-      : path_(std::filesystem::temp_directory_path() / (name + "-" + std::to_string(::getpid()))) {
-    std::filesystem::remove_all(path_);
-    std::filesystem::create_directories(path_);
-  }
-  ~TemporaryFolder() { std::filesystem::remove_all(path_); }
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
-
-std::string read(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using test_program::read;
+using test_program::TemporaryFolder;
 
 TEST(Runner, RecordsEveryTaskInIndexOrderAndFailuresWithoutStoppingTheOthers) {
   RunnerOptions options;
@@ -245,10 +228,7 @@ namespace kirchhoff::ensembles {
 namespace {
 
 int run_program(const std::string& arguments, const std::filesystem::path& folder) {
-  const std::string command = std::string("'") + KIRCHHOFF_PROGRAM + "' " + arguments + " >'" +
-                              (folder / "stdout").string() + "' 2>'" + (folder / "stderr").string() + "'";
-  const int raw = std::system(command.c_str());
-  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return test_program::run_in(KIRCHHOFF_PROGRAM, arguments, folder);
 }
 
 /// starts.csv without its seconds column (the only one that may differ between runs).
