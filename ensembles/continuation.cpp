@@ -48,10 +48,10 @@ T& parameter_in(Problem<T>& problem, const BranchParameter& p) {
 }
 
 template <class T>
-T norm_of(const std::vector<T>& v, std::size_t count) {
+T norm_of(const std::vector<T>& v) {
   using std::sqrt;
   T sum(0);
-  for (std::size_t i = 0; i < count; ++i) sum += v[i] * v[i];
+  for (const T& vi : v) sum += vi * vi;
   return sqrt(sum);
 }
 
@@ -248,8 +248,9 @@ class Tracer {
     std::vector<T> r;
     const std::vector<T> x(y.begin(), y.begin() + n_);
     const bool evaluable = residual(x, lambda, r);
-    p.residual_norm = evaluable ? to_double(norm_of(r, r.size())) : kNaN;
-    p.status = evaluable && (at == nullptr || at->converged) && norm_of(r, r.size()) <= tolerance_
+    const T residual_norm = evaluable ? norm_of(r) : T(0);
+    p.residual_norm = evaluable ? to_double(residual_norm) : kNaN;
+    p.status = evaluable && (at == nullptr || at->converged) && residual_norm <= tolerance_
                    ? SolveStatus::Converged
                    : SolveStatus::NotConverged;
     for (const T& v : x) p.unknowns.push_back(to_decimal_string(v));
@@ -268,7 +269,7 @@ class Tracer {
     parameter_in(p, options_.parameter) = lambda;
     try {
       const std::vector<double> r = shooting_residual(BoundaryProblem<double>(p), x);
-      return norm_of(r, r.size());
+      return norm_of(r);
     } catch (const std::exception&) {
       return kNaN;
     }
