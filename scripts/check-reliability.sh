@@ -1,12 +1,15 @@
 #!/usr/bin/env bash
-# Reliability checks (README, "Fuzzing and sanitizers"), on a machine after scripts/setup.sh:
-#   1. build-asan/: every target and test with ASan + UBSan (gcc), and its whole ctest suite
-#      (but package_subdirectory, which only compiles the library once more, unsanitized);
-#   2. valgrind (memcheck) on `kirchhoff paper` from build/ (built here when missing);
-#   3. build-fuzz/: the libFuzzer targets (clang, ASan + UBSan), each run FUZZ_SECONDS (60) from
-#      the seed corpus of tests/fuzz/make_seeds.py; its executions printed.
-# Fails on any test failure, sanitizer report, valgrind error or fuzzer crash (the input is left
-# in build-fuzz/artifacts/). Usage: scripts/check-reliability.sh   (JOBS=2, FUZZ_SECONDS=60)
+# Reliability checks (README, "Fuzzing and sanitizers"), run by CI after the test suite (the README's
+# test command), on a machine after scripts/setup.sh:
+#   1. build-san/: one clang build with -DKIRCHHOFF_FUZZ=ON, so ASan + UBSan (fatal) + libFuzzer's
+#      coverage on every target: the whole test suite and the three fuzz targets (-O1: a third of
+#      -O3's compile time; the suite's checks do not depend on the optimisation);
+#   2. its ctest suite under the sanitizers, but the package tests (label `package`: they build a
+#      consumer project against the installed, here sanitized, library without the sanitizers);
+#   3. valgrind (memcheck) on `kirchhoff paper` from build/ (built here when missing);
+#   4. each fuzz target FUZZ_SECONDS (60) from the seed corpus of tests/fuzz/make_seeds.py.
+# Fails on any test failure, sanitizer report, valgrind error or fuzzer crash or timeout (the input
+# is left in build-san/fuzz/artifacts/). Usage: scripts/check-reliability.sh (JOBS=2, FUZZ_SECONDS=60)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source_dir=$PWD
@@ -17,17 +20,22 @@ elapsed() { echo "$(( $(date +%s) - started )) s"; }
 
 # Sanitizer reports end the process with an error; suppressions only for third-party code
 # (tests/sanitizer/*.supp say why each is there).
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0"
 export LSAN_OPTIONS="suppressions=$source_dir/tests/sanitizer/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$source_dir/tests/sanitizer/ubsan.supp"
 
-echo "== 1. ASan + UBSan build (build-asan/) and its test suite"
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Release "-DKIRCHHOFF_SANITIZE=address;undefined" \
-  -DKIRCHHOFF_BUILD_BENCH=OFF -DKIRCHHOFF_BUILD_DOCS=OFF | tail -n 1
-cmake --build build-asan -j"$jobs"
-ctest --test-dir build-asan --output-on-failure -j"$jobs" -E '^package_subdirectory$'
+echo "== 1. clang ASan + UBSan + fuzzer build (build-san/)"
+cmake -S . -B build-san -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O1 -DNDEBUG" \
+  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DKIRCHHOFF_FUZZ=ON \
+  -DKIRCHHOFF_BUILD_BENCH=OFF -DKIRCHHOFF_BUILD_DOCS=OFF ${KIRCHHOFF_SAN_CMAKE_ARGS:-} | tail -n 1
+cmake --build build-san -j"$jobs"
+echo "-- built ($(elapsed))"
+
+echo "== 2. the test suite under ASan + UBSan"
+ctest --test-dir build-san --output-on-failure -j"$jobs" -LE '^package$'
 echo "-- sanitizer suite passed ($(elapsed))"
 
-echo "== 2. valgrind memcheck on kirchhoff paper (build/)"
+echo "== 3. valgrind memcheck on kirchhoff paper (build/)"
 if [ ! -x build/kirchhoff ]; then
   cmake -S . -B build -DCMAKE_BUILD_TYPE=Release | tail -n 1
   cmake --build build -j"$jobs" --target kirchhoff_cli
@@ -43,24 +51,21 @@ grep -E "ERROR SUMMARY|definitely lost" "$valgrind_out/memcheck.log" | sed 's/^=
 echo "-- valgrind clean: kirchhoff paper in $(( $(date +%s) - valgrind_started )) s under memcheck"
 rm -rf "$valgrind_out"
 
-echo "== 3. libFuzzer targets (build-fuzz/, clang), ${fuzz_seconds} s each"
-cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Release -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
-  -DKIRCHHOFF_FUZZ=ON -DKIRCHHOFF_BUILD_TESTS=OFF -DKIRCHHOFF_BUILD_BENCH=OFF -DKIRCHHOFF_BUILD_DOCS=OFF \
-  | tail -n 1
-cmake --build build-fuzz -j"$jobs" --target fuzz_reader fuzz_closed_form fuzz_solve
-rm -rf build-fuzz/seeds build-fuzz/corpus
-python3 tests/fuzz/make_seeds.py . build-fuzz/seeds
-mkdir -p build-fuzz/artifacts
+echo "== 4. libFuzzer targets, ${fuzz_seconds} s each"
+fuzz_dir=build-san/fuzz
+rm -rf "$fuzz_dir"
+python3 tests/fuzz/make_seeds.py . "$fuzz_dir/seeds"
+mkdir -p "$fuzz_dir/artifacts"
 summary=()
 for target in reader closed_form solve; do
-  mkdir -p "build-fuzz/corpus/$target"
-  log="build-fuzz/fuzz_$target.log"
+  mkdir -p "$fuzz_dir/corpus/$target"
+  log="$fuzz_dir/fuzz_$target.log"
   # -timeout: one input running 60 s (wall, on a loaded machine) is a hang (a finding); -rss_limit_mb: 4 GB a finding.
-  if ! "build-fuzz/tests/fuzz/fuzz_$target" "build-fuzz/corpus/$target" "build-fuzz/seeds/$target" \
+  if ! "build-san/tests/fuzz/fuzz_$target" "$fuzz_dir/corpus/$target" "$fuzz_dir/seeds/$target" \
        -max_total_time="$fuzz_seconds" -timeout=60 -rss_limit_mb=4096 -print_final_stats=1 \
-       -artifact_prefix="build-fuzz/artifacts/$target-" > "$log" 2>&1; then
+       -artifact_prefix="$fuzz_dir/artifacts/$target-" > "$log" 2>&1; then
     tail -n 80 "$log"
-    echo "fuzz_$target: crash (input in build-fuzz/artifacts/)"
+    echo "fuzz_$target: crash or timeout (input in $fuzz_dir/artifacts/)"
     exit 1
   fi
   executions=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log")

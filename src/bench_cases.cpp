@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "kirchhoff/detail/carlson.hpp"
 #include "kirchhoff/solver.hpp"
 
 #if __has_include("kirchhoff/shooting.hpp")
@@ -31,6 +32,18 @@ void eval_at_length(benchmark::State& state, int bits, MpfrEngine engine = MpfrE
   for (auto _ : state) {
     RodState<T> at_end = rod.state(length);
     benchmark::DoNotOptimize(at_end);
+  }
+}
+
+/// RF and RJ of one complete-Pi-like argument set, RF(0.2, 0.3, 1) and RJ(0.2, 0.3, 1, 0.7), at
+/// `bits`: the fast engine (Arb from kArbCarlsonBits on) or the Carlson duplication loop.
+void carlson_pair(benchmark::State& state, int bits, MpfrEngine engine) {
+  const MpfrPrecisionGuard precision(bits);
+  const MpfrEngineGuard engine_guard(engine);
+  const Mpfr x("0.2"), y("0.3"), z(1), p("0.7");
+  for (auto _ : state) {
+    detail::CarlsonValues<Mpfr, 1> values = detail::carlson_rf_rj<Mpfr, 1>(x, y, z, {p});
+    benchmark::DoNotOptimize(values);
   }
 }
 
@@ -126,6 +139,15 @@ void register_core_benchmarks() {
     benchmark::RegisterBenchmark((name + "_carlson").c_str(), [bits](benchmark::State& s) {
       eval_at_length<Mpfr>(s, bits, MpfrEngine::carlson);
     })->Unit(benchmark::kNanosecond);
+  }
+  // Carlson's RF + RJ: the fast engine (Arb from kArbCarlsonBits = 512 on) against the loop.
+  for (const int bits : {256, 512, 1024, 4096}) {
+    const std::string name = "carlson_rf_rj/mpfr" + std::to_string(bits);
+    benchmark::RegisterBenchmark(name.c_str(), [bits](benchmark::State& s) { carlson_pair(s, bits, MpfrEngine::fast); })
+        ->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark((name + "_loop").c_str(), [bits](benchmark::State& s) {
+      carlson_pair(s, bits, MpfrEngine::carlson);
+    })->Unit(benchmark::kMicrosecond);
   }
 #ifdef KIRCHHOFF_BENCH_HAS_SHOOTING
   benchmark::RegisterBenchmark("shoot_at_L/rk8pd_1e-12", shoot_at_length)->Unit(benchmark::kNanosecond);

@@ -4,6 +4,7 @@
 // is within 1/2 ulp + 2^-30 ulp.
 #include "kirchhoff/detail/mpfr_fast.hpp"
 
+#include <acb_elliptic.h>
 #include <arb.h>
 #include <arf.h>
 
@@ -68,6 +69,59 @@ void mpfr_fast_sin_cos(mpfr_ptr s, mpfr_ptr c, mpfr_srcptr x) {
   arb_sin_cos(w.r, w.s, w.a, prec + kGuardBits);
   arf_get_mpfr(s, arb_midref(w.r), MPFR_RNDN);
   arf_get_mpfr(c, arb_midref(w.s), MPFR_RNDN);
+}
+
+namespace {
+
+/// Complex balls of mpfr_arb_carlson, reused by a thread.
+struct AcbScratch {
+  acb_t x, y, z, p, r;
+  AcbScratch() {
+    for (acb_ptr v : {x, y, z, p, r}) acb_init(v);
+  }
+  ~AcbScratch() {
+    for (acb_ptr v : {x, y, z, p, r}) acb_clear(v);
+  }
+  AcbScratch(const AcbScratch&) = delete;
+  AcbScratch& operator=(const AcbScratch&) = delete;
+};
+
+void set_exact(acb_t out, mpfr_srcptr x) {
+  set_exact(acb_realref(out), x);
+  arb_zero(acb_imagref(out));
+}
+
+/// One Arb evaluation rounded to out (Ziv: the guard doubles while the ball is too wide).
+template <class Evaluate>
+bool rounded_from_arb(mpfr_ptr out, acb_t r, const Evaluate& evaluate) {
+  const slong prec = static_cast<slong>(mpfr_get_prec(out));
+  for (slong guard = kGuardBits; guard <= 8 * kGuardBits; guard *= 2) {
+    evaluate(prec + guard);
+    if (!acb_is_finite(r) || !arb_is_zero(acb_imagref(r))) return false;
+    if (arb_rel_accuracy_bits(acb_realref(r)) >= prec + 2) {
+      arf_get_mpfr(out, arb_midref(acb_realref(r)), MPFR_RNDN);
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+bool mpfr_arb_carlson(mpfr_srcptr x, mpfr_srcptr y, mpfr_srcptr z, const mpfr_srcptr* p, std::size_t n, mpfr_ptr rf,
+                      mpfr_ptr const* rj) {
+  thread_local AcbScratch scratch;
+  AcbScratch& w = scratch;
+  set_exact(w.x, x);
+  set_exact(w.y, y);
+  set_exact(w.z, z);
+  if (!rounded_from_arb(rf, w.r, [&](slong prec) { acb_elliptic_rf(w.r, w.x, w.y, w.z, 0, prec); })) return false;
+  for (std::size_t k = 0; k < n; ++k) {
+    set_exact(w.p, p[k]);
+    if (!rounded_from_arb(rj[k], w.r, [&](slong prec) { acb_elliptic_rj(w.r, w.x, w.y, w.z, w.p, 0, prec); }))
+      return false;
+  }
+  return true;
 }
 
 void mpfr_nome(mpfr_ptr q, mpfr_srcptr m, mpfr_srcptr m1, long prec) {

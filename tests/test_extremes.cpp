@@ -295,6 +295,47 @@ TEST(ExtremesClosedForm, TwentyFourBitsAgreeWithDouble) {
   }
 }
 
+/// 100000 bits (the largest precision): the rod and its states on the fast engine (theta series,
+/// the complete Pi by the AGM, Carlson's integrals by Arb) against two independent references:
+/// the Carlson engine (duplication loop, MPFR's elementary functions) at 3000 bits, to 2^-2985;
+/// and dR/ds = d3 by a central difference of step h = 2^-20000 at 100000 bits, which holds to
+/// h^2 |R'''| ~ 2^-40000 only if the position integrals (the Pi of alpha and gamma) and the frame
+/// (Jacobi functions) hold ~40000 bits: bound 2^-39000. The times are printed, not asserted.
+TEST(ExtremesClosedForm, HundredThousandBits) {
+  const auto parameters = [] {
+    return RodParameters<Mpfr>{Mpfr("0.8"), Mpfr("0.4"), Mpfr("0.3"), Mpfr("0.2"), Mpfr("0.5"), Mpfr("0.1"),
+                               Mpfr("0.2"), Mpfr("0.3")};
+  };
+  const char* s_text = "5.5";
+  RodState<Mpfr> reference;
+  {
+    const MpfrPrecisionGuard guard(3000);
+    const MpfrEngineGuard engine(MpfrEngine::carlson);
+    reference = ClosedFormRod<Mpfr>(parameters()).state(Mpfr(s_text));
+  }
+  const MpfrPrecisionGuard guard(100000);
+  const auto t0 = std::chrono::steady_clock::now();
+  const ClosedFormRod<Mpfr> rod(parameters());
+  const auto t1 = std::chrono::steady_clock::now();
+  const Mpfr s(s_text), h = ldexp(Mpfr(1), -20000);
+  const RodState<Mpfr> at = rod.state(s);
+  const auto t2 = std::chrono::steady_clock::now();
+  const RodState<Mpfr> ahead = rod.state(Mpfr(s + h)), behind = rod.state(Mpfr(s - h));
+  std::printf("[ timing ] 100000 bits: rod %.2f s, one state %.2f s\n",
+              std::chrono::duration<double>(t1 - t0).count(), std::chrono::duration<double>(t2 - t1).count());
+  const auto log2_of = [](const Mpfr& x) { return x == 0 ? -1e9 : to_double(Mpfr(log2(abs(x)))); };
+  double worst_reference = -1e9, worst_derivative = -1e9;
+  for (int i = 0; i < 3; ++i) {
+    worst_reference = std::max({worst_reference, log2_of(Mpfr(at.R[i] - reference.R[i])),
+                                log2_of(Mpfr(at.d1[i] - reference.d1[i])), log2_of(Mpfr(at.M[i] - reference.M[i]))});
+    worst_derivative = std::max(worst_derivative, log2_of(Mpfr((ahead.R[i] - behind.R[i]) / (2 * h) - at.d3[i])));
+  }
+  std::printf("[ accuracy ] 100000 bits: log2 |state - Carlson engine at 3000 bits| = %.0f, "
+              "log2 |dR/ds - d3| = %.0f\n", worst_reference, worst_derivative);
+  EXPECT_LT(worst_reference, -2985);
+  EXPECT_LT(worst_derivative, -39000);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Boundary-value problems at the extremes (library)
 

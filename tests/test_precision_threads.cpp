@@ -85,7 +85,10 @@ TEST(MpfrPrecision, NewNumbersTakeTheGuardsBitsExactly) {
     mpfr_init2(pi, bits);
     mpfr_const_pi(pi, MPFR_RNDN);
     EXPECT_TRUE(mpfr_equal_p(ScalarTraits<Mpfr>::pi().backend().data(), pi));
+#ifndef __clang__  // Boost 1.74's constants of Mpfr do not compile under clang with its float128
+                   // switch (the sanitizer build): checked in the gcc build
     EXPECT_TRUE(identical(boost::math::constants::pi<Mpfr>(), ScalarTraits<Mpfr>::pi()));
+#endif
     // decimal text is correctly rounded (mpfr_set_str)
     mpfr_t tenth;
     mpfr_init2(tenth, bits);

@@ -496,11 +496,11 @@ void ClosedFormRod<T>::initialise() {
   }
   const bool with_N = !is_zero(B_) && !is_zero(pi2_c1_);
   if (modulus_.periodic()) {
-    const auto complete = detail::carlson_rf_rj<T, 2>(
-        T(0), r.m1, T(1), {!is_zero(A_) ? one_minus_n1_ : T(1), with_N ? one_minus_N_ : T(1)});
-    cpl_pix1_ = complete.rj[0] / 3;
+    const std::array<T, 2> complete_rj =
+        modulus_.complete_rj(std::array<T, 2>{!is_zero(A_) ? one_minus_n1_ : T(1), with_N ? one_minus_N_ : T(1)});
+    cpl_pix1_ = complete_rj[0] / 3;
     // Complete Pi(n2) = c1 (K + N RJ(0, m1, 1, 1 - N)/3) + c2 K (the atan term is 0 at pi/2).
-    cpl_pi2_ = pi2_c1_ * (modulus_.K() + N_ * complete.rj[1] / 3) + pi2_c2_ * modulus_.K();
+    cpl_pi2_ = pi2_c1_ * (modulus_.K() + N_ * complete_rj[1] / 3) + pi2_c2_ * modulus_.K();
   } else {
     cpl_pix1_ = cpl_pi2_ = T(0);
   }

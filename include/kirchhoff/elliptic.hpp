@@ -16,6 +16,7 @@
 /// the AGM sequence precomputed per modulus), Carlson's RF, RD, RJ for the integrals.
 /// m1 = 0 exactly (the separatrix k = 1) is exact: sn = tanh, cn = dn = sech, K infinite.
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -102,6 +103,28 @@ class EllipticModulus {
   /// AGM(1, k') = pi / (2K); only when periodic().
   const T& agm() const { return agm_; }
 
+  /// The complete RJ(0, m1, 1, p_k) = 3 (Pi(n) - K) / n with n = 1 - p_k, for p_k > 0; only when
+  /// periodic(). On the fast MPFR path, for 2^-10 <= p_k <= 1, by the AGM of Pi (DLMF 19.8.6):
+  /// RJ = 3 K S / (2p), S = sum_j Q_j, Q_0 = 1, Q_(j+1) = Q_j e_j / 2,
+  /// e_j = (p_j^2 - a_j g_j) / (p_j^2 + a_j g_j), p_0^2 = p, p_(j+1) = (p_j^2 + a_j g_j) / (2 p_j),
+  /// (a_j, g_j) the AGM of (1, k'): quadratically convergent, where Carlson's loop takes bits / 16
+  /// passes. S ~ sqrt(p) cancels ~log2(1/p)/2 bits (5 at p = 2^-10): the sums run at the working
+  /// precision + 24 bits and are rounded once. Elsewhere (and for every other scalar): one Carlson
+  /// loop for all p_k.
+  template <std::size_t N>
+  std::array<T, N> complete_rj(const std::array<T, N>& p) const {
+    if constexpr (std::is_same_v<T, Mpfr>) {
+      const bool by_agm = detail::use_fast_mpfr<T>() &&
+                          std::all_of(p.begin(), p.end(), [](const T& pk) { return pk >= T(1) / 1024 && pk <= 1; });
+      if (by_agm) {
+        std::array<T, N> out;
+        for (std::size_t k = 0; k < N; ++k) out[k] = complete_rj_by_agm(p[k]);
+        return out;
+      }
+    }
+    return detail::carlson_rf_rj<T, N>(T(0), m1_, T(1), p).rj;
+  }
+
   /// sn, cn, dn at u, reduced to |r| <= K.
   ReducedJacobi<T> reduce(const T& u) const {
     ReducedJacobi<T> out;
@@ -165,6 +188,30 @@ class EllipticModulus {
       if (term <= eps * sum) break;
     }
     return K_ * sum;
+  }
+
+  T complete_rj_by_agm(const T& p_in) const {
+    using std::abs;
+    using std::sqrt;
+    T value;
+    {
+      const MpfrPrecisionGuard guard(ScalarTraits<T>::bits() + 24);
+      const T eps = ScalarTraits<T>::epsilon();
+      const T p = at_working_precision(p_in);
+      T a(1), g = sqrt(at_working_precision(m1_)), pj = sqrt(p), Q(1), S(0);
+      for (int j = 0; j < 64 + ScalarTraits<T>::bits(); ++j) {
+        const T ag = a * g, pj2 = pj * pj;
+        S += Q;
+        Q *= (pj2 - ag) / (2 * (pj2 + ag));
+        pj = (pj2 + ag) / (2 * pj);
+        const T next = (a + g) / 2;
+        g = sqrt(ag);
+        a = next;
+        if (abs(Q) <= eps * S && abs(a - g) <= eps * a) break;
+      }
+      value = 3 * ScalarTraits<T>::pi() * S / (2 * (a + g) * p);  // 3 K S / (2p), K = pi / (2 AGM), AGM = (a + g) / 2
+    }
+    return at_working_precision(value);
   }
 
   static JacobiValues<T> separatrix(const T& u) {

@@ -5,9 +5,9 @@
 //              magnitudes, so that mutations mostly stay in the physical range;
 //   tag >= 224: a special value (kSpecials): 0, +-1, the extremes of double.
 // Past the end every number is 0 and every byte 0. tests/fuzz/make_seeds.py writes this format.
+#include <bit>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <limits>
 
 namespace kirchhoff::fuzz {
@@ -23,11 +23,9 @@ class ByteSource {
     if (empty()) return 0;
     const std::uint8_t tag = byte();
     if (tag < 128) {
-      std::uint8_t raw[8] = {};
-      for (std::uint8_t& b : raw) b = byte();
-      double x;
-      std::memcpy(&x, raw, sizeof x);
-      return x;
+      std::uint64_t bits = 0;  // (an 8-byte array here trips GCC's stringop-overflow under ASan)
+      for (int shift = 0; shift < 64; shift += 8) bits |= std::uint64_t{byte()} << shift;
+      return std::bit_cast<double>(bits);
     }
     if (tag < 224) {
       const auto lo = static_cast<std::uint16_t>(byte());

@@ -87,6 +87,22 @@ struct CarlsonValues {
 
 template <class T, std::size_t N>
 CarlsonValues<T, N> carlson_rf_rj(T x, T y, T z, std::array<T, N> p) {
+  if constexpr (std::is_same_v<T, Mpfr>) {
+    // From kArbCarlsonBits on, Arb on the fast engine (mpfr_fast.hpp); this loop where it declines.
+    if (use_fast_mpfr<T>() && ScalarTraits<T>::bits() >= kArbCarlsonBits) {
+      CarlsonValues<T, N> out;
+      std::array<mpfr_srcptr, N> p_raw;
+      std::array<mpfr_ptr, N> rj_raw;
+      for (std::size_t k = 0; k < N; ++k) {
+        if (!(p[k] > 0)) throw std::domain_error("carlson_rf_rj: p must be positive");
+        p_raw[k] = p[k].backend().data();
+        rj_raw[k] = out.rj[k].backend().data();
+      }
+      if (mpfr_arb_carlson(x.backend().data(), y.backend().data(), z.backend().data(), p_raw.data(), N,
+                           out.rf.backend().data(), rj_raw.data()))
+        return out;
+    }
+  }
   using std::abs;
   using std::log;
   using std::log1p;

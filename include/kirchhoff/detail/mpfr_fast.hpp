@@ -33,6 +33,20 @@ void mpfr_fast_atan2(mpfr_ptr out, mpfr_srcptr y, mpfr_srcptr x);
 /// sin(x), cos(x) into s, c, at the precision of s and c.
 void mpfr_fast_sin_cos(mpfr_ptr s, mpfr_ptr c, mpfr_srcptr x);
 
+/// From this precision on (bits) the Carlson integrals of Mpfr on the fast engine are Arb's
+/// (acb_elliptic_rf, acb_elliptic_rj): its duplication ends in a series of a degree that grows
+/// with the precision, where carlson.hpp's stays at 7 (bits / 16 passes). Per RF + RJ pair
+/// (bench cases carlson_rf_rj/mpfrN against _loop) the loop takes 0.75 of Arb's time at 256 bits,
+/// 1.2 at 512, 1.8 at 1024, 3.2 at 4096; Arb's RJ alone takes 3.8 s at 100000 bits.
+inline constexpr int kArbCarlsonBits = 512;
+
+/// RF(x, y, z) into rf and RJ(x, y, z, p_k) into rj[k], k < n, by Arb at the precision of each
+/// output + 32 bits (more when Arb's ball is wider than 2^-2 ulp), each midpoint rounded once:
+/// error <= 1/2 ulp + 2^-2 ulp. x, y, z >= 0, p_k > 0 (the caller checks). False where Arb gives
+/// no finite ball (two arguments zero) or no such accuracy within 4 tries.
+bool mpfr_arb_carlson(mpfr_srcptr x, mpfr_srcptr y, mpfr_srcptr z, const mpfr_srcptr* p, std::size_t n, mpfr_ptr rf,
+                      mpfr_ptr const* rj);
+
 /// The nome exp(-pi AGM(1, sqrt(m1)) / AGM(1, sqrt(m))) = exp(-pi K(m1)/K(m)), computed at
 /// precision `prec` and rounded to the precision of q; m, m1 > 0.
 void mpfr_nome(mpfr_ptr q, mpfr_srcptr m, mpfr_srcptr m1, long prec);
