@@ -35,6 +35,18 @@ void eval_at_length(benchmark::State& state, int bits, MpfrEngine engine = MpfrE
   }
 }
 
+/// The ClosedFormRod<Mpfr> constructor on the paper's rod at `bits` (cubic roots, K, the complete
+/// D and Pi, the theta series' coefficients) on the given engine.
+void rod_construction(benchmark::State& state, int bits, MpfrEngine engine) {
+  const MpfrPrecisionGuard precision(bits);
+  const MpfrEngineGuard engine_guard(engine);
+  const RodParameters<Mpfr> parameters = paper_rod_parameters<Mpfr>();
+  for (auto _ : state) {
+    ClosedFormRod<Mpfr> rod(parameters);
+    benchmark::DoNotOptimize(rod);
+  }
+}
+
 /// RF and RJ of one complete-Pi-like argument set, RF(0.2, 0.3, 1) and RJ(0.2, 0.3, 1, 0.7), at
 /// `bits`: the fast engine (Arb from kArbCarlsonBits on) or the Carlson duplication loop.
 void carlson_pair(benchmark::State& state, int bits, MpfrEngine engine) {
@@ -139,6 +151,15 @@ void register_core_benchmarks() {
     benchmark::RegisterBenchmark((name + "_carlson").c_str(), [bits](benchmark::State& s) {
       eval_at_length<Mpfr>(s, bits, MpfrEngine::carlson);
     })->Unit(benchmark::kNanosecond);
+  }
+  // The rod's constructor: the fast engine (complete Pi by the AGM) against the Carlson path.
+  for (const int bits : {256, 1024, 4096}) {
+    const std::string name = "rod/mpfr" + std::to_string(bits);
+    benchmark::RegisterBenchmark(name.c_str(), [bits](benchmark::State& s) { rod_construction(s, bits, MpfrEngine::fast); })
+        ->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark((name + "_carlson").c_str(), [bits](benchmark::State& s) {
+      rod_construction(s, bits, MpfrEngine::carlson);
+    })->Unit(benchmark::kMicrosecond);
   }
   // Carlson's RF + RJ: the fast engine (Arb from kArbCarlsonBits = 512 on) against the loop.
   for (const int bits : {256, 512, 1024, 4096}) {

@@ -97,7 +97,8 @@ bool rounded_from_arb(mpfr_ptr out, acb_t r, const Evaluate& evaluate) {
   const slong prec = static_cast<slong>(mpfr_get_prec(out));
   for (slong guard = kGuardBits; guard <= 8 * kGuardBits; guard *= 2) {
     evaluate(prec + guard);
-    if (!acb_is_finite(r) || !arb_is_zero(acb_imagref(r))) return false;
+    // Real arguments: the imaginary part is a ball about 0 (Arb computes in complex arithmetic).
+    if (!acb_is_finite(r) || !arb_contains_zero(acb_imagref(r))) return false;
     if (arb_rel_accuracy_bits(acb_realref(r)) >= prec + 2) {
       arf_get_mpfr(out, arb_midref(acb_realref(r)), MPFR_RNDN);
       return true;

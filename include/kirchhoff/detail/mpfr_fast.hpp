@@ -36,8 +36,9 @@ void mpfr_fast_sin_cos(mpfr_ptr s, mpfr_ptr c, mpfr_srcptr x);
 /// From this precision on (bits) the Carlson integrals of Mpfr on the fast engine are Arb's
 /// (acb_elliptic_rf, acb_elliptic_rj): its duplication ends in a series of a degree that grows
 /// with the precision, where carlson.hpp's stays at 7 (bits / 16 passes). Per RF + RJ pair
-/// (bench cases carlson_rf_rj/mpfrN against _loop) the loop takes 0.75 of Arb's time at 256 bits,
-/// 1.2 at 512, 1.8 at 1024, 3.2 at 4096; Arb's RJ alone takes 3.8 s at 100000 bits.
+/// (CPU medians of bench cases carlson_rf_rj/mpfrN against _loop, the loop with MPFR's atan) the
+/// loop takes 1.2 times Arb's time at 512 bits, 1.7 at 1024, 2.9 at 4096 (at 256 bits, with Arb's
+/// atan in its RC, the loop is Arb's equal); Arb's RJ alone takes 3.8 s at 100000 bits.
 inline constexpr int kArbCarlsonBits = 512;
 
 /// RF(x, y, z) into rf and RJ(x, y, z, p_k) into rj[k], k < n, by Arb at the precision of each
