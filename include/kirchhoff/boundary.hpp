@@ -80,20 +80,34 @@ OrthonormalPair<T> clamp_frame(const Vec3<T>& d1, const Vec3<T>& d2, const std::
   return pair;
 }
 
-/// The left-end frame and Euler data for a known Z: Y = Z x d3L, alpha0 = 0, gamma0 from d1L.
-template <class S, class D>
-void place_with_axis(const RodAtClamp<D>& rod, const Vec3<S>& Z, PlacedRod<S>& placed) {
+/// The closed-form rod (axes, F, Mz, M3, P, z0, alpha0, gamma0) from a state at its start: the
+/// frame d1, d2, d3 and the moment (global, scaled) under the constant force. Z along the force,
+/// without force along the (then constant) moment, else along d3; Y = Z x d3, X = Y x Z,
+/// alpha0 = 0, gamma0 the angle from Y x d3 to d1. The origin and twist ratio are the caller's.
+template <class S>
+PlacedRod<S> place_from_loads(const Vec3<S>& d1, const Vec3<S>& d2, const Vec3<S>& d3, const Vec3<S>& force,
+                              const Vec3<S>& moment) {
   using std::atan2;
+  using std::cos;
+  using std::sin;
   using std::sqrt;
-  const Vec3<S> d3 = cast<S>(rod.d3), d1 = cast<S>(rod.d1);
+  PlacedRod<S> placed;
+  RodParameters<S>& p = placed.parameters;
+  p.F = sqrt(force.squaredNorm());
+  const S Mn = sqrt(moment.squaredNorm());
+  const Vec3<S> Z = p.F > 0 ? Vec3<S>(force / p.F) : (Mn > 0 ? Vec3<S>(moment / Mn) : d3);
   const Vec3<S> y = Z.cross(d3);
   const Vec3<S> Y = y / sqrt(y.squaredNorm());
   placed.axes.col(0) = Y.cross(Z);
   placed.axes.col(1) = Y;
   placed.axes.col(2) = Z;
-  placed.parameters.z0 = Z.dot(d3);
-  placed.parameters.alpha0 = S(0);
-  placed.parameters.gamma0 = atan2(d1.dot(Y), d1.dot(Y.cross(d3)));
+  p.z0 = Z.dot(d3);
+  p.alpha0 = S(0);
+  p.gamma0 = atan2(d1.dot(Y), d1.dot(Y.cross(d3)));
+  p.Mz = moment.dot(Z);
+  p.M3 = moment.dot(d3);
+  p.P = moment.dot(d1) * sin(p.gamma0) + moment.dot(d2) * cos(p.gamma0);
+  return placed;
 }
 
 // Each kind's model: `End` (its type in problem.hpp), unknowns_are_left_loads, unknown_names(),
@@ -296,20 +310,8 @@ class LeftLoadsModel {
 
   template <class S>
   PlacedRod<S> place(const RodAtClamp<D>& rod, const S* x) const {
-    using std::cos;
-    using std::sin;
-    using std::sqrt;
-    PlacedRod<S> placed;
-    RodParameters<S>& p = placed.parameters;
-    const Vec3<S> d1 = cast<S>(rod.d1), d2 = cast<S>(rod.d2), d3 = cast<S>(rod.d3);
-    const Vec3<S> force(x[0], x[1], x[2]), moment(x[3], x[4], x[5]);
-    p.F = sqrt(force.squaredNorm());
-    const S Mn = sqrt(moment.squaredNorm());
-    place_with_axis<S>(rod, p.F > 0 ? Vec3<S>(force / p.F) : (Mn > 0 ? Vec3<S>(moment / Mn) : d3), placed);
-    p.Mz = moment.dot(Vec3<S>(placed.axes.col(2)));
-    p.M3 = moment.dot(d3);
-    p.P = moment.dot(d1) * sin(p.gamma0) + moment.dot(d2) * cos(p.gamma0);
-    return placed;
+    return place_from_loads<S>(cast<S>(rod.d1), cast<S>(rod.d2), cast<S>(rod.d3), Vec3<S>(x[0], x[1], x[2]),
+                               Vec3<S>(x[3], x[4], x[5]));
   }
 
  protected:
@@ -391,6 +393,49 @@ void validate_rod(const Rod<T>& rod) {
   positive(rod.length, "rod.length");
   positive(rod.twist_ratio, "rod.twist_ratio");
   positive(rod.bending_stiffness, "rod.bending_stiffness");
+}
+
+/// The states of a placed closed-form rod at the arc lengths s, in the global frame.
+template <class S>
+std::vector<RodIvpState<S>> placed_states(const PlacedRod<S>& placed, const std::vector<S>& s) {
+  const ClosedFormRod<S> rod(placed.parameters);
+  const Mat3<S>& axes = placed.axes;
+  std::vector<RodIvpState<S>> out;
+  for (const S& si : s) {
+    const RodState<S> st = rod.state(si);
+    out.push_back({placed.origin + axes * st.R, axes * st.d1, axes * st.d2, axes * st.d3, axes * st.M});
+  }
+  return out;
+}
+
+/// The states at the arc lengths s (0 <= s[0] <= ... <= length) of a rod of `length` from its
+/// state `left` at s = 0 under the constant internal force (global frame, scaled units): by the
+/// closed form (place_from_loads); in the weak-force regime (weak_force_regime over `length`) or
+/// with the force within 1e-3 rad of left.d3, by the Taylor integration, which is differentiable
+/// through force = 0 and force || d3, where the closed form's axes are not. The route of
+/// BoundaryProblem::states for the kinds whose unknowns are the left-end loads, and of each
+/// segment of the multiple-shooting stage.
+template <class S>
+std::vector<RodIvpState<S>> states_from_left_end(const RodIvpState<S>& left, const Vec3<S>& force,
+                                                 const S& twist_ratio, const S& length, const std::vector<S>& s) {
+  using std::sqrt;
+  // Integrated in the weak-force regime, and where the force lies within 1e-3 rad of d3: there
+  // the closed form's axis Y = Z x d3 / |Z x d3| (place_from_loads) would lose 3 digits, and
+  // along d3 (the straight rod under axial load) it is undefined. The norms only decide the
+  // regime (their derivatives at 0 are not used).
+  const S F = sqrt(force.squaredNorm()), across = sqrt(force.cross(left.d3).squaredNorm());
+  if (weak_force_regime(F, S(sqrt(left.M.squaredNorm())), length) || across * 1000 <= F) {
+    // At most kWeakForceSteps steps (about 5 |M| L are needed, |M| L <~ 10^4): an iterate coiled
+    // further is refused (not evaluable) instead of costing seconds per evaluation.
+    TaylorOptions options;
+    options.max_steps = kWeakForceSteps;
+    TaylorIvp<S> ivp(force, twist_ratio, options);
+    return ivp.integrate(left, s);
+  }
+  PlacedRod<S> placed = detail::place_from_loads<S>(left.d1, left.d2, left.d3, force, left.M);
+  placed.origin = left.R;
+  placed.parameters.twist_ratio = twist_ratio;
+  return placed_states(placed, s);
 }
 
 /// A boundary-value problem in the scalar D, validated, with one model per kind: its unknowns,
@@ -488,7 +533,14 @@ class BoundaryProblem {
   /// from which an initial-value integration reproduces the rod: the shooting baseline's start.
   RodIvpState<D> initial_state(const std::vector<D>& x) const;
   /// The constant internal force in the global frame, scaled units.
-  Vec3<D> force(const std::vector<D>& x) const;
+  Vec3<D> force(const std::vector<D>& x) const { return force<D>(x.data()); }
+  /// The same for any S (D, or ceres::Jet for derivatives).
+  template <class S>
+  Vec3<S> force(const S* x) const {
+    if (unknowns_are_left_loads()) return Vec3<S>(x[0], x[1], x[2]);
+    const PlacedRod<S> placed = place<S>(x);
+    return Vec3<S>(placed.axes.col(2) * placed.parameters.F);
+  }
   /// Half the squared residual norm: the paper's cost f1 or f2.
   D cost(const std::vector<D>& x) const;
 
@@ -566,34 +618,14 @@ BoundaryProblem<D>::BoundaryProblem(const Problem<D>& problem)
 template <class D>
 template <class S>
 std::vector<RodIvpState<S>> BoundaryProblem<D>::states(const S* x, const std::vector<S>& s) const {
-  using std::sqrt;
   using detail::cast;
   if (unknowns_are_left_loads()) {
-    const Vec3<S> force(x[0], x[1], x[2]), moment(x[3], x[4], x[5]);
-    // Integrated in the weak-force regime, and where the force lies within 1e-3 rad of d3L: there
-    // the closed form's axis Y = Z x d3L / |Z x d3L| (place_with_axis) would lose 3 digits, and
-    // along d3L (the straight rod under axial load) it is undefined. The norms only decide the
-    // regime (their derivatives at 0 are not used).
-    const S F = sqrt(force.squaredNorm()), across = sqrt(force.cross(cast<S>(rod_.d3)).squaredNorm());
-    if (weak_force_regime(F, S(sqrt(moment.squaredNorm())), cast<S>(rod_.length)) || across * 1000 <= F) {
-      const RodIvpState<S> left{cast<S>(rod_.position), cast<S>(rod_.d1), cast<S>(rod_.d2), cast<S>(rod_.d3), moment};
-      // At most kWeakForceSteps steps (about 5 |M| L are needed, |M| L <~ 10^4): an iterate coiled
-      // further is refused (not evaluable) instead of costing seconds per evaluation.
-      TaylorOptions options;
-      options.max_steps = kWeakForceSteps;
-      TaylorIvp<S> ivp(force, cast<S>(rod_.twist_ratio), options);
-      return ivp.integrate(left, s);
-    }
+    const RodIvpState<S> left{cast<S>(rod_.position), cast<S>(rod_.d1), cast<S>(rod_.d2), cast<S>(rod_.d3),
+                              Vec3<S>(x[3], x[4], x[5])};
+    return states_from_left_end<S>(left, Vec3<S>(x[0], x[1], x[2]), cast<S>(rod_.twist_ratio),
+                                   cast<S>(rod_.length), s);
   }
-  const PlacedRod<S> placed = place<S>(x);
-  const ClosedFormRod<S> rod(placed.parameters);
-  const Mat3<S>& axes = placed.axes;
-  std::vector<RodIvpState<S>> out;
-  for (const S& si : s) {
-    const RodState<S> st = rod.state(si);
-    out.push_back({placed.origin + axes * st.R, axes * st.d1, axes * st.d2, axes * st.d3, axes * st.M});
-  }
-  return out;
+  return placed_states(place<S>(x), s);
 }
 
 template <class D>
@@ -627,13 +659,6 @@ RodIvpState<D> BoundaryProblem<D>::initial_state(const std::vector<D>& x) const 
   const D k1 = -alpha_sinb * cg + p.P * sg, k2 = alpha_sinb * sg + p.P * cg;
   y.M = k1 * rod_.d1 + k2 * rod_.d2 + p.M3 * rod_.d3;
   return y;
-}
-
-template <class D>
-Vec3<D> BoundaryProblem<D>::force(const std::vector<D>& x) const {
-  if (unknowns_are_left_loads()) return Vec3<D>(x[0], x[1], x[2]);
-  const PlacedRod<D> placed = place<D>(x.data());
-  return placed.axes.col(2) * placed.parameters.F;
 }
 
 template <class D>

@@ -21,10 +21,17 @@ enum class Stage {
   /// from the straight rod (right end); in
   /// double, secant predictor and Levenberg-Marquardt corrector with step control.
   Continuation,
+  /// Multiple shooting: [0, L] cut into segments, the state at each interior node (position,
+  /// rotation vector of the frame, moment) unknowns beside the problem's own, each segment by the
+  /// closed form from its node, Levenberg-Marquardt with exact (Jet) derivatives on the matching
+  /// conditions and the problem's end residual, in double; returns the problem's unknowns. Like
+  /// continuation, run only where the unknowns are not yet at a root.
+  MultipleShooting,
 };
-/// "simplex", "ceres", "polish".
+/// "simplex", "ceres", "polish", "continuation", "multiple-shooting".
 std::string to_string(Stage stage);
-/// Throws InvalidInput(field, ...) for a name other than simplex, ceres, polish, continuation.
+/// Throws InvalidInput(field, ...) for a name other than simplex, ceres, polish, continuation,
+/// multiple-shooting.
 Stage stage_from_string(const std::string& name, const std::string& field = "solver.stages");
 
 /// Why a stage or a solve stopped.
@@ -70,6 +77,17 @@ struct ContinuationOptions {
   double max_jump = 0.25;
 };
 
+/// Stage::MultipleShooting.
+struct MultipleShootingOptions {
+  /// Segments k of [0, L], each L / k long (1: single shooting, the ceres stage with its own
+  /// gate); at most kMaxSegments.
+  int segments = 4;
+  static constexpr int kMaxSegments = 64;
+  /// The stage runs only where |r| in double is above max(tolerance, at_root_tolerance): it never
+  /// moves a converged result, nor one a later polish finishes at a higher precision.
+  double at_root_tolerance = 1e-9;
+};
+
 /// The polish stage (Newton at the working precision).
 struct PolishOptions {
   int max_iterations = 40;      ///< Newton steps
@@ -89,6 +107,7 @@ struct SolveOptions {
   CeresStageOptions ceres;      ///< the ceres stage
   PolishOptions polish;         ///< the polish stage
   ContinuationOptions continuation;  ///< the continuation stage
+  MultipleShootingOptions multiple_shooting;  ///< the multiple-shooting stage
   /// Deflation (Farrell, Birkisson & Funke 2015): known roots (in the order of the unknowns,
   /// scaled units) that the simplex and ceres stages are pushed away from, by minimising
   /// m(x) r(x) with m(x) = prod_i (1 / |x - x_i|^2 + deflation_shift), so that a solve from
