@@ -62,6 +62,8 @@ if(TARGET kirchhoff_ensembles)
                              $<$<BOOL:${KIRCHHOFF_HAVE_MPI}>:KIRCHHOFF_MPIEXEC="${MPIEXEC_EXECUTABLE}">)
   kirchhoff_add_test(test_continuation LABEL mpfr PROGRAM SOURCES test_continuation.cpp)
   target_link_libraries(test_continuation PRIVATE kirchhoff_ensembles)
+  kirchhoff_add_test(test_multiple_shooting LABEL unit PROGRAM SOURCES test_multiple_shooting.cpp)
+  target_link_libraries(test_multiple_shooting PRIVATE kirchhoff_ensembles kirchhoff_io)
 endif()
 
 # The package as users take it (tests/package/consumer.cmake, examples/consumer): a fresh install

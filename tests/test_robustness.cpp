@@ -147,5 +147,18 @@ TEST(Robustness, RandomProblemsOfEveryKindFromTheDefaultStart) {
   EXPECT_GE(best, local);
 }
 
+// The multiple-shooting stage (2 segments, its default) on the same problems: after the local
+// stages it solves 2 more than they do (142 of 160); before the continuation stage of the default
+// pipeline it adds none (154 of 160, as the default alone), so the default stays without it
+// (README, "Multiple shooting"). Zero false successes either way.
+TEST(Robustness, RandomProblemsWithMultipleShooting) {
+  const double local = report("simplex, ceres, m-shooting",
+                              run_random_problems({Stage::Simplex, Stage::Ceres, Stage::MultipleShooting}));
+  const double full = report("default + m-shooting", run_random_problems({Stage::Simplex, Stage::Ceres,
+                                                                          Stage::MultipleShooting, Stage::Continuation}));
+  EXPECT_GE(local, 142.0 / 160 - 1e-12);
+  EXPECT_GE(full, 154.0 / 160 - 1e-12);
+}
+
 }  // namespace
 }  // namespace kirchhoff

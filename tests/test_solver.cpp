@@ -375,14 +375,7 @@ TEST(BadInput, UnknownStartNameAndStageAreNamed) {
     EXPECT_EQ(e.field(), "solver.stages");
   }
   // Every constant of the stages is validated up front, named.
-  const auto invalid_field = [](const SolveOptions& o) {
-    try {
-      o.validate();
-    } catch (const InvalidInput& e) {
-      return e.field();
-    }
-    return std::string("(no error)");
-  };
+  using test::invalid_field;
   SolveOptions o = options({Stage::Simplex, Stage::Ceres, Stage::Simplex}, 1e-12);
   EXPECT_EQ(invalid_field(o), "solver.stages[2]");
   o = options({Stage::Polish}, 1e-12);

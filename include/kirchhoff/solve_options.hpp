@@ -80,8 +80,9 @@ struct ContinuationOptions {
 /// Stage::MultipleShooting.
 struct MultipleShootingOptions {
   /// Segments k of [0, L], each L / k long (1: single shooting, the ceres stage with its own
-  /// gate); at most kMaxSegments.
-  int segments = 4;
+  /// gate); at most kMaxSegments. Measured (README, "Multiple shooting"): 2 converged as many
+  /// basin-grid starts and random problems as 4 and 8, or more, at the least cost.
+  int segments = 2;
   static constexpr int kMaxSegments = 64;
   /// The stage runs only where |r| in double is above max(tolerance, at_root_tolerance): it never
   /// moves a converged result, nor one a later polish finishes at a higher precision.

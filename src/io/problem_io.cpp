@@ -325,6 +325,10 @@ SolverSpec read_solver(const json& node, const std::string& path, const std::set
     read_optional(r, "corrector_tolerance", o.continuation.corrector_tolerance);
     read_optional(r, "max_jump", o.continuation.max_jump);
   });
+  stage_object("multiple_shooting", [&](ObjectReader& r) {
+    read_optional(r, "segments", o.multiple_shooting.segments);
+    read_optional(r, "at_root_tolerance", o.multiple_shooting.at_root_tolerance);
+  });
   reader.finish();
   o.validate();
   return solver;
@@ -334,7 +338,7 @@ SolverSpec read_solver(const json& node, const std::string& path, const std::set
 const std::set<std::string>& problem_solver_keys() {
   static const std::set<std::string> keys{"stages",   "precision_bits",   "tolerance",      "max_evaluations",
                                           "simplex",  "ceres",            "polish",         "divergence_bound",
-                                          "rank_threshold", "continuation"};
+                                          "rank_threshold", "continuation",   "multiple_shooting"};
   return keys;
 }
 

@@ -1,7 +1,11 @@
 #pragma once
 // Problems shared by the solver suites.
 
+#include <string>
+
+#include "kirchhoff/errors.hpp"
 #include "kirchhoff/problem.hpp"
+#include "kirchhoff/solve_options.hpp"
 
 namespace kirchhoff::test {
 
@@ -23,6 +27,16 @@ inline ProblemSpec scaled_problem(ProblemKind kind, double length) {
 template <template <class> class End>
 End<Decimal>& right(ProblemSpec& spec) {
   return std::get<End<Decimal>>(spec.right);
+}
+
+/// The field SolveOptions::validate names for o, "(no error)" where it accepts o.
+inline std::string invalid_field(const SolveOptions& o) {
+  try {
+    o.validate();
+  } catch (const InvalidInput& e) {
+    return e.field();
+  }
+  return "(no error)";
 }
 
 }  // namespace kirchhoff::test
