@@ -83,7 +83,7 @@ struct MultipleShootingOptions {
   /// gate); at most kMaxSegments. Measured (README, "Multiple shooting"): 2 converged as many
   /// basin-grid starts and random problems as 4 and 8, or more, at the least cost.
   int segments = 2;
-  static constexpr int kMaxSegments = 64;
+  static constexpr int kMaxSegments = 64;  ///< the largest `segments` accepted
   /// The stage runs only where |r| in double is above max(tolerance, at_root_tolerance): it never
   /// moves a converged result, nor one a later polish finishes at a higher precision.
   double at_root_tolerance = 1e-9;
