@@ -40,9 +40,10 @@ const PaperRoot kPaperRoots[] = {{"10", -0.25833, -0.37407},
                                  {"20", -0.2616596097803259, 0.37531578228722046},
                                  {"30", -0.26185, 0.37539}};
 
-// From the roots rounded to 5 digits (|r| ~ 1e-5, so the stage runs), multiple shooting with
-// 2, 4 and 8 segments and a polish reaches the root single shooting (ceres, polish) reaches from
-// the same start, and the rk8pd shooting baseline confirms it (measured |r| 2e-14, 3e-13, 7e-12).
+// From the roots rounded to 6 decimals (std::to_string; |r| above 1e-9, so the stage runs),
+// multiple shooting with 2, 4 and 8 segments and a polish reaches the root single shooting
+// (ceres, polish) reaches from the same start, and the rk8pd shooting baseline confirms it
+// (measured |r| 2e-14, 3e-13, 7e-12).
 TEST(MultipleShooting, ReachesThePapersRootsAtTenTwentyThirtyLikeSingleShooting) {
   for (const PaperRoot& root : kPaperRoots) {
     const ProblemSpec spec = paper_example(root.length, std::to_string(root.M3), std::to_string(root.P));
@@ -133,9 +134,10 @@ TEST(MultipleShooting, BadOptionsAreNamed) {
   const ProblemSpec ok = io::parse_problem_text(file + R"({"segments": 3}}})");
   EXPECT_EQ(ok.solver.options.multiple_shooting.segments, 3);
   EXPECT_EQ(ok.solver.options.stages, (std::vector<Stage>{Stage::MultipleShooting, Stage::Polish}));
-  for (const auto& [member, field] : {std::pair<std::string, std::string>{R"({"segments": 0})", "solver.multiple_shooting.segments"},
-                                      {R"({"segments": 100})", "solver.multiple_shooting.segments"},
-                                      {R"({"segment": 2})", "solver.multiple_shooting.segment"}}) {
+  using Case = std::pair<std::string, std::string>;  // the member, the field named
+  for (const auto& [member, field] : {Case{R"({"segments": 0})", "solver.multiple_shooting.segments"},
+                                      Case{R"({"segments": 100})", "solver.multiple_shooting.segments"},
+                                      Case{R"({"segment": 2})", "solver.multiple_shooting.segment"}}) {
     try {
       io::parse_problem_text(file + member + "}}");
       ADD_FAILURE() << member << " accepted";
@@ -175,74 +177,72 @@ TEST(MultipleShooting, ReadmeComparisonWithCeresAloneOnTheBasinGrid) {
 }
 #endif
 
-TEST(MultipleShootingProbe, DISABLED_Print) {
-  struct Root { const char* length; double M3, P; };
-  for (const Root& root : {Root{"10", -0.25833, -0.37407}, Root{"20", -0.2616596097803259, 0.37531578228722046},
-                           Root{"30", -0.26185, 0.37539}}) {
-    for (double off : {0.0, 0.05, 0.2, 1.0}) {
+// Measurements behind the README's prose (printed, not asserted; run with
+// --gtest_also_run_disabled_tests --gtest_filter=MultipleShootingProbe.*).
+
+// Starts off the paper's roots by (+off, -off): where ceres and multiple shooting stop (L = 20,
+// off 0.05: both near (0.02, 0.167), |r| = 0.09).
+TEST(MultipleShootingProbe, DISABLED_OffTheRoots) {
+  for (const PaperRoot& root : kPaperRoots)
+    for (double off : {0.0, 0.05, 0.2, 1.0})
       for (int k : {1, 2, 4, 8, 16}) {
-        const ProblemSpec spec = paper_example(root.length, std::to_string(root.M3 + off), std::to_string(root.P - off));
-        const BoundaryProblem<double> problem(spec);
-        const SolveSummary<double> s = solve<double>(problem, problem, problem.start(), with_stages({Stage::MultipleShooting}, k));
-        const SolveSummary<double> c = solve<double>(problem, problem, problem.start(), with_stages({Stage::Ceres}, k));
-        std::printf("L %s off %.2f k %2d: ms %s (%.6f, %.6f) |r| %.2e evals %d sh %.2e | ceres %s (%.6f, %.6f) |r| %.2e  [%s]\n", root.length, off, k,
-                    to_string(s.status).c_str(), s.unknowns[0], s.unknowns[1], s.residual_norm, s.stages[0].evaluations,
-                    norm_of(shooting_residual(problem, s.unknowns)), to_string(c.status).c_str(), c.unknowns[0], c.unknowns[1],
-                    c.residual_norm, s.stages[0].message.substr(0, 60).c_str());
+        const BoundaryProblem<double> problem(
+            paper_example(root.length, std::to_string(root.M3 + off), std::to_string(root.P - off)));
+        const SolveSummary<double> s =
+            solve<double>(problem, problem, problem.start(), with_stages({Stage::MultipleShooting}, k));
+        const SolveSummary<double> c = solve<double>(problem, problem, problem.start(), with_stages({Stage::Ceres}));
+        std::printf("L %s off %.2f k %2d: multiple shooting %s (%.6f, %.6f) |r| %.2e, %d evaluations, rk8pd %.2e | "
+                    "ceres %s (%.6f, %.6f) |r| %.2e\n",
+                    root.length, off, k, to_string(s.status).c_str(), s.unknowns[0], s.unknowns[1], s.residual_norm,
+                    s.stages[0].evaluations, norm_of(shooting_residual(problem, s.unknowns)),
+                    to_string(c.status).c_str(), c.unknowns[0], c.unknowns[1], c.residual_norm);
       }
-    }
-  }
 }
 
-
+// L = 40 and 60, starts 1e-6 to 1e-2 off the paper's branch (its L = 60 root from
+// tests/test_separatrix.cpp): the same roots as ceres + polish, 2 to 100 times the evaluations.
 TEST(MultipleShootingProbe, DISABLED_LongRods) {
-  // The paper's P > 0 branch at L = 60 (tests/test_separatrix.cpp, 320 bits).
-  const double M3 = -0.2618487495599207805134568083979070811695, P = 0.3753854445790919465284357134588109081732;
+  const double M3 = -0.2618487495599207805, P = 0.3753854445790919465;
   for (const char* length : {"40", "60"})
     for (double off : {1e-6, 1e-4, 1e-3, 1e-2})
       for (int k : {1, 2, 4, 8, 16}) {
         char m3[64], p[64];
         std::snprintf(m3, sizeof m3, "%.17g", M3 + off);
         std::snprintf(p, sizeof p, "%.17g", P - off);
-        const ProblemSpec spec = paper_example(length, m3, p);
-        const BoundaryProblem<double> problem(spec);
+        const BoundaryProblem<double> problem(paper_example(length, m3, p));
         SolveOptions o = with_stages({Stage::MultipleShooting, Stage::Polish}, k);
         o.tolerance = 1e-10;
         const SolveSummary<double> s = solve<double>(problem, problem, problem.start(), o);
         o.stages = {Stage::Ceres, Stage::Polish};
         const SolveSummary<double> c = solve<double>(problem, problem, problem.start(), o);
-        std::printf("L %s off %.0e k %2d: ms+polish %s (%.9f, %.9f) |r| %.2e evals %d | ceres+polish %s (%.9f, %.9f) |r| %.2e\n",
+        std::printf("L %s off %.0e k %2d: multiple shooting + polish %s (%.9f, %.9f) |r| %.2e, %d evaluations | "
+                    "ceres + polish %s (%.9f, %.9f) |r| %.2e\n",
                     length, off, k, to_string(s.status).c_str(), s.unknowns[0], s.unknowns[1], s.residual_norm,
-                    s.stages[0].evaluations, to_string(c.status).c_str(), c.unknowns[0], c.unknowns[1], c.residual_norm);
-        std::fflush(stdout);
+                    s.stages[0].evaluations, to_string(c.status).c_str(), c.unknowns[0], c.unknowns[1],
+                    c.residual_norm);
       }
 }
 
-TEST(MultipleShootingProbe, DISABLED_Basin) {
-  using namespace ensembles;
+#ifdef KIRCHHOFF_EXAMPLES
+// The basin grid with 2, 4, 8 segments (L = 10: 210, 210, 179 converged; L = 20: 1, 1, 1).
+TEST(MultipleShootingProbe, DISABLED_SegmentsOnTheBasinGrid) {
   for (const char* file : {"paper_L10.json", "paper_L20.json", "paper_L30.json"}) {
     const ProblemSpec spec = io::read_problem_file(std::string(KIRCHHOFF_EXAMPLES) + "/" + file);
-    BasinOptions options;
-    options.axes = {BasinAxis{"M3", -2, 2, 15}, BasinAxis{"P", -2, 2, 15}};
+    ensembles::BasinOptions options;
+    options.axes = {ensembles::BasinAxis{"M3", -2, 2, 15}, ensembles::BasinAxis{"P", -2, 2, 15}};
     options.runner.threads = 2;
     options.runner.progress = false;
-    std::vector<std::pair<std::string, std::vector<Stage>>> runs{{"ceres", {Stage::Ceres}},
-                                                                 {"ms", {Stage::MultipleShooting}},
-                                                                 {"ms,polish", {Stage::MultipleShooting, Stage::Polish}},
-                                                                 {"simplex,ceres,ms", {Stage::Simplex, Stage::Ceres, Stage::MultipleShooting}}};
-    for (const auto& [name, stages] : runs)
-      for (int k : {2, 4, 8}) {
-        if (name == "ceres" && k != 2) continue;
-        options.solve = spec.solver.options;
-        options.solve.stages = stages;
-        options.solve.multiple_shooting.segments = k;
-        const BasinMap map = map_basin(spec, options);
-        std::printf("%s %-18s k %d: converged %3d / 225, equilibria %zu, %.1f s\n", file, name.c_str(), k, map.converged,
-                    map.equilibria.size(), map.seconds);
-        std::fflush(stdout);
-      }
+    options.solve = spec.solver.options;
+    options.solve.stages = {Stage::MultipleShooting};
+    for (int k : {2, 4, 8}) {
+      options.solve.multiple_shooting.segments = k;
+      const ensembles::BasinMap map = ensembles::map_basin(spec, options);
+      std::printf("%s k %d: converged %3d / 225, %.1f s\n", file, k, map.converged, map.seconds);
+      std::fflush(stdout);
+    }
   }
 }
+#endif
 
 }  // namespace
 }  // namespace kirchhoff
