@@ -14,20 +14,21 @@ namespace {
 
 constexpr slong kGuardBits = 32;
 
-/// Arb numbers reused by a thread (their limbs grow to the largest precision met).
+/// Arb numbers reused by a thread (their limbs grow to the largest precision met): real balls of
+/// atan2 and sin-cos, complex ones of the Carlson integrals. At the thread's exit they and FLINT's
+/// thread-local caches (Arb's constants, powers, atan tables) are freed: flint_cleanup(), which a
+/// thread must call itself (else each thread that used Arb leaks them: LeakSanitizer found it).
 struct ArbScratch {
   arb_t a, b, r, s;
+  acb_t x, y, z, p, c;
   ArbScratch() {
-    arb_init(a);
-    arb_init(b);
-    arb_init(r);
-    arb_init(s);
+    for (arb_ptr v : {a, b, r, s}) arb_init(v);
+    for (acb_ptr v : {x, y, z, p, c}) acb_init(v);
   }
   ~ArbScratch() {
-    arb_clear(a);
-    arb_clear(b);
-    arb_clear(r);
-    arb_clear(s);
+    for (arb_ptr v : {a, b, r, s}) arb_clear(v);
+    for (acb_ptr v : {x, y, z, p, c}) acb_clear(v);
+    flint_cleanup();
   }
   ArbScratch(const ArbScratch&) = delete;
   ArbScratch& operator=(const ArbScratch&) = delete;
@@ -73,19 +74,6 @@ void mpfr_fast_sin_cos(mpfr_ptr s, mpfr_ptr c, mpfr_srcptr x) {
 
 namespace {
 
-/// Complex balls of mpfr_arb_carlson, reused by a thread.
-struct AcbScratch {
-  acb_t x, y, z, p, r;
-  AcbScratch() {
-    for (acb_ptr v : {x, y, z, p, r}) acb_init(v);
-  }
-  ~AcbScratch() {
-    for (acb_ptr v : {x, y, z, p, r}) acb_clear(v);
-  }
-  AcbScratch(const AcbScratch&) = delete;
-  AcbScratch& operator=(const AcbScratch&) = delete;
-};
-
 void set_exact(acb_t out, mpfr_srcptr x) {
   set_exact(acb_realref(out), x);
   arb_zero(acb_imagref(out));
@@ -111,15 +99,14 @@ bool rounded_from_arb(mpfr_ptr out, acb_t r, const Evaluate& evaluate) {
 
 bool mpfr_arb_carlson(mpfr_srcptr x, mpfr_srcptr y, mpfr_srcptr z, const mpfr_srcptr* p, std::size_t n, mpfr_ptr rf,
                       mpfr_ptr const* rj) {
-  thread_local AcbScratch scratch;
-  AcbScratch& w = scratch;
+  ArbScratch& w = scratch();
   set_exact(w.x, x);
   set_exact(w.y, y);
   set_exact(w.z, z);
-  if (!rounded_from_arb(rf, w.r, [&](slong prec) { acb_elliptic_rf(w.r, w.x, w.y, w.z, 0, prec); })) return false;
+  if (!rounded_from_arb(rf, w.c, [&](slong prec) { acb_elliptic_rf(w.c, w.x, w.y, w.z, 0, prec); })) return false;
   for (std::size_t k = 0; k < n; ++k) {
     set_exact(w.p, p[k]);
-    if (!rounded_from_arb(rj[k], w.r, [&](slong prec) { acb_elliptic_rj(w.r, w.x, w.y, w.z, w.p, 0, prec); }))
+    if (!rounded_from_arb(rj[k], w.c, [&](slong prec) { acb_elliptic_rj(w.c, w.x, w.y, w.z, w.p, 0, prec); }))
       return false;
   }
   return true;

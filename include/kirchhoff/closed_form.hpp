@@ -646,9 +646,11 @@ Vec3<T> ClosedFormRod<T>::position_by_integration(const T& s) const {
   using std::sqrt;
   const bool backwards = s < 0;
   const T sign = backwards ? T(-1) : T(1);
-  // About 5 Taylor steps per radian turned (|s| (|M| + sqrt F)); past kWeakForceSteps of them the
-  // rod is refused at once (a wild iterate of a solve, a coiled rod): bounded time per state.
-  const T turned = abs(s) * (sqrt(M0_.squaredNorm()) + sqrt(p_.F));
+  // About 5 Taylor steps per radian turned (|s| (|kappa| + sqrt F), |kappa| <= |M| / min(b, 1):
+  // the twist kappa3 = M3 / b spins the frame fast where b is small); past kWeakForceSteps of them
+  // the rod is refused at once (a wild iterate of a solve, a coiled rod): bounded time per state.
+  using std::min;
+  const T turned = abs(s) * (sqrt(M0_.squaredNorm()) / min<T>(p_.twist_ratio, T(1)) + sqrt(p_.F));
   if (!(5 * turned <= T(static_cast<double>(kWeakForceSteps))))
     throw InvalidInput("s", "the weak-force rod turns " + std::to_string(to_double(turned)) +
                                 " rad by s: more than its Taylor integration's " + std::to_string(kWeakForceSteps) +
