@@ -4,6 +4,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <initializer_list>
 #include <optional>
 #include <string>
 #include <vector>
@@ -137,39 +138,34 @@ void ceres_stage_double(benchmark::State& state) {
   }
 }
 
+/// Registers `case_of` at each of `bits` twice: "<prefix><bits>" on the fast engine and
+/// "<prefix><bits><carlson_suffix>" on the Carlson engine.
+template <class Case>
+void register_engine_pairs(const std::string& prefix, const std::string& carlson_suffix,
+                           std::initializer_list<int> bits_list, benchmark::TimeUnit unit, Case case_of) {
+  for (const int bits : bits_list) {
+    const std::string name = prefix + std::to_string(bits);
+    benchmark::RegisterBenchmark(name.c_str(), [bits, case_of](benchmark::State& s) {
+      case_of(s, bits, MpfrEngine::fast);
+    })->Unit(unit);
+    benchmark::RegisterBenchmark((name + carlson_suffix).c_str(), [bits, case_of](benchmark::State& s) {
+      case_of(s, bits, MpfrEngine::carlson);
+    })->Unit(unit);
+  }
+}
+
 }  // namespace
 
 void register_core_benchmarks() {
   benchmark::RegisterBenchmark("eval_at_L/double", [](benchmark::State& s) { eval_at_length<double>(s, 0); })
       ->Unit(benchmark::kNanosecond);
-  // Each MPFR precision twice: the fast engine (theta series, Arb's atan2 / sin_cos) and the
-  // Carlson path (the generic one, as before the fast engine), so that their ratio is measured in one run.
-  for (const int bits : {256, 1024}) {
-    const std::string name = "eval_at_L/mpfr" + std::to_string(bits);
-    benchmark::RegisterBenchmark(name.c_str(), [bits](benchmark::State& s) { eval_at_length<Mpfr>(s, bits); })
-        ->Unit(benchmark::kNanosecond);
-    benchmark::RegisterBenchmark((name + "_carlson").c_str(), [bits](benchmark::State& s) {
-      eval_at_length<Mpfr>(s, bits, MpfrEngine::carlson);
-    })->Unit(benchmark::kNanosecond);
-  }
-  // The rod's constructor: the fast engine (complete Pi by the AGM) against the Carlson path.
-  for (const int bits : {256, 1024, 4096}) {
-    const std::string name = "rod/mpfr" + std::to_string(bits);
-    benchmark::RegisterBenchmark(name.c_str(), [bits](benchmark::State& s) { rod_construction(s, bits, MpfrEngine::fast); })
-        ->Unit(benchmark::kMicrosecond);
-    benchmark::RegisterBenchmark((name + "_carlson").c_str(), [bits](benchmark::State& s) {
-      rod_construction(s, bits, MpfrEngine::carlson);
-    })->Unit(benchmark::kMicrosecond);
-  }
-  // Carlson's RF + RJ: the fast engine (Arb from kArbCarlsonBits = 512 on) against the loop.
-  for (const int bits : {256, 512, 1024, 4096}) {
-    const std::string name = "carlson_rf_rj/mpfr" + std::to_string(bits);
-    benchmark::RegisterBenchmark(name.c_str(), [bits](benchmark::State& s) { carlson_pair(s, bits, MpfrEngine::fast); })
-        ->Unit(benchmark::kMicrosecond);
-    benchmark::RegisterBenchmark((name + "_loop").c_str(), [bits](benchmark::State& s) {
-      carlson_pair(s, bits, MpfrEngine::carlson);
-    })->Unit(benchmark::kMicrosecond);
-  }
+  // Each MPFR case twice, at each precision: the fast engine (theta series, Arb's atan2 / sin_cos,
+  // the complete Pi by the AGM, Arb's RF and RJ from kArbCarlsonBits = 512 on) and the Carlson
+  // path (the generic one, as before the fast engine), so that their ratio is measured in one run.
+  register_engine_pairs("eval_at_L/mpfr", "_carlson", {256, 1024}, benchmark::kNanosecond,
+                        [](benchmark::State& s, int bits, MpfrEngine engine) { eval_at_length<Mpfr>(s, bits, engine); });
+  register_engine_pairs("rod/mpfr", "_carlson", {256, 1024, 4096}, benchmark::kMicrosecond, rod_construction);
+  register_engine_pairs("carlson_rf_rj/mpfr", "_loop", {256, 512, 1024, 4096}, benchmark::kMicrosecond, carlson_pair);
 #ifdef KIRCHHOFF_BENCH_HAS_SHOOTING
   benchmark::RegisterBenchmark("shoot_at_L/rk8pd_1e-12", shoot_at_length)->Unit(benchmark::kNanosecond);
 #endif
