@@ -461,7 +461,10 @@ class BoundaryProblem {
   /// differentiable through force = 0 and force || d3L, where the closed form's axes are not.
   template <class S>
   RodIvpState<S> end_state(const S* x) const {
-    return states<S>(x, {detail::cast<S>(rod_.length)})[0];
+    if (integrated(x)) return states<S>(x, {detail::cast<S>(rod_.length)})[0];
+    // One closed-form state, without the vectors of states() (this is the residual's path).
+    const PlacedRod<S> placed = place<S>(x);
+    return in_global_frame(placed, ClosedFormRod<S>(placed.parameters).state(detail::cast<S>(rod_.length)));
   }
   /// The states at the arc lengths s (0 <= s[0] <= s[1] <= ... <= L) in the global frame, by the
   /// same route as end_state (closed form, or one integration with dense output). Scaled units.
@@ -504,6 +507,15 @@ class BoundaryProblem {
  private:
   bool unknowns_are_left_loads() const {
     return std::visit([](const auto& model) { return model.unknowns_are_left_loads; }, model_);
+  }
+  /// True where states() integrates from the left end instead of taking the closed form.
+  template <class S>
+  bool integrated(const S* x) const;
+  /// A closed-form state (XYZ of `placed`) in the global frame.
+  template <class S>
+  static RodIvpState<S> in_global_frame(const PlacedRod<S>& placed, const RodState<S>& st) {
+    const Mat3<S>& axes = placed.axes;
+    return {placed.origin + axes * st.R, axes * st.d1, axes * st.d2, axes * st.d3, axes * st.M};
   }
   static detail::KindModel<D> make_model(const Problem<D>& problem, const detail::RodAtClamp<D>& rod,
                                          double& frame_adjustment);
@@ -565,34 +577,38 @@ BoundaryProblem<D>::BoundaryProblem(const Problem<D>& problem)
 
 template <class D>
 template <class S>
-std::vector<RodIvpState<S>> BoundaryProblem<D>::states(const S* x, const std::vector<S>& s) const {
+bool BoundaryProblem<D>::integrated(const S* x) const {
   using std::sqrt;
   using detail::cast;
-  if (unknowns_are_left_loads()) {
+  if (!unknowns_are_left_loads()) return false;
+  // Integrated in the weak-force regime, and where the force lies within 1e-3 rad of d3L: there
+  // the closed form's axis Y = Z x d3L / |Z x d3L| (place_with_axis) would lose 3 digits, and
+  // along d3L (the straight rod under axial load) it is undefined. The norms only decide the
+  // regime (their derivatives at 0 are not used).
+  const Vec3<S> force(x[0], x[1], x[2]), moment(x[3], x[4], x[5]);
+  const S F = sqrt(force.squaredNorm()), across = sqrt(force.cross(cast<S>(rod_.d3)).squaredNorm());
+  return weak_force_regime(F, S(sqrt(moment.squaredNorm())), cast<S>(rod_.length)) || across * 1000 <= F;
+}
+
+template <class D>
+template <class S>
+std::vector<RodIvpState<S>> BoundaryProblem<D>::states(const S* x, const std::vector<S>& s) const {
+  using detail::cast;
+  if (integrated(x)) {
     const Vec3<S> force(x[0], x[1], x[2]), moment(x[3], x[4], x[5]);
-    // Integrated in the weak-force regime, and where the force lies within 1e-3 rad of d3L: there
-    // the closed form's axis Y = Z x d3L / |Z x d3L| (place_with_axis) would lose 3 digits, and
-    // along d3L (the straight rod under axial load) it is undefined. The norms only decide the
-    // regime (their derivatives at 0 are not used).
-    const S F = sqrt(force.squaredNorm()), across = sqrt(force.cross(cast<S>(rod_.d3)).squaredNorm());
-    if (weak_force_regime(F, S(sqrt(moment.squaredNorm())), cast<S>(rod_.length)) || across * 1000 <= F) {
-      const RodIvpState<S> left{cast<S>(rod_.position), cast<S>(rod_.d1), cast<S>(rod_.d2), cast<S>(rod_.d3), moment};
-      // At most kWeakForceSteps steps (about 5 |M| L are needed, |M| L <~ 10^4): an iterate coiled
-      // further is refused (not evaluable) instead of costing seconds per evaluation.
-      TaylorOptions options;
-      options.max_steps = kWeakForceSteps;
-      TaylorIvp<S> ivp(force, cast<S>(rod_.twist_ratio), options);
-      return ivp.integrate(left, s);
-    }
+    const RodIvpState<S> left{cast<S>(rod_.position), cast<S>(rod_.d1), cast<S>(rod_.d2), cast<S>(rod_.d3), moment};
+    // At most kWeakForceSteps steps (about 5 |M| L are needed, |M| L <~ 10^4): an iterate coiled
+    // further is refused (not evaluable) instead of costing seconds per evaluation.
+    TaylorOptions options;
+    options.max_steps = kWeakForceSteps;
+    TaylorIvp<S> ivp(force, cast<S>(rod_.twist_ratio), options);
+    return ivp.integrate(left, s);
   }
   const PlacedRod<S> placed = place<S>(x);
   const ClosedFormRod<S> rod(placed.parameters);
-  const Mat3<S>& axes = placed.axes;
   std::vector<RodIvpState<S>> out;
-  for (const S& si : s) {
-    const RodState<S> st = rod.state(si);
-    out.push_back({placed.origin + axes * st.R, axes * st.d1, axes * st.d2, axes * st.d3, axes * st.M});
-  }
+  out.reserve(s.size());
+  for (const S& si : s) out.push_back(in_global_frame(placed, rod.state(si)));
   return out;
 }
 

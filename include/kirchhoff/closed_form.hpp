@@ -177,7 +177,7 @@ class ClosedFormRod {
   ThetaIntegrals<T> theta_;
   Phase phase0_;             ///< phase at u0
   Vec3<T> M0_, d10_, d20_, d30_;  ///< M(0) and the frame at s = 0 in XYZ (for the position)
-  EllipticModulus<T> modulus_;
+  EllipticModulus<T> modulus_;  ///< the default (m = 0) until initialise() sets it; kept by the straight rod
 };
 
 /// The weak-force regime at arc length s: R across Z from (M(0) - M(s))/F would lose more than 3
@@ -264,7 +264,7 @@ TopPair<T> separatrix_pair(const T& F, const T& a, const T& F_h_minus_one, const
 
 template <class T>
 ClosedFormRod<T>::ClosedFormRod(const RodParameters<T>& parameters)
-    : given_(parameters), p_(parameters), modulus_(T(0), T(1)) {
+    : given_(parameters), p_(parameters) {
   // Parameters whose terms over- or underflow T end in a modulus or a Carlson argument out of
   // its domain, or in non-finite roots or energy: refused, never NaN states (found by fuzzing).
   const char* const out_of_range = "the closed form over- or underflows at this precision (|Mz|, |M3|, |P| "

@@ -24,6 +24,8 @@
 #include <type_traits>
 #include <vector>
 
+#include <boost/container/small_vector.hpp>
+
 #include "kirchhoff/detail/carlson.hpp"
 #include "kirchhoff/detail/mpfr_fast.hpp"
 #include "kirchhoff/errors.hpp"
@@ -60,6 +62,12 @@ struct ReducedJacobi {
 template <class T>
 class EllipticModulus {
  public:
+  /// m = 0 in closed form (K = pi/2, D = pi/4, AGM(1, 1) = 1): what a ClosedFormRod holds before
+  /// its own modulus, without the AGM and Carlson loop of the general constructor.
+  EllipticModulus() : m_(0), m1_(1), kprime_(1), K_(ScalarTraits<T>::pi() / 2), D_(ScalarTraits<T>::pi() / 4) {
+    agm_a_.push_back(T(1));
+    agm_b_.push_back(T(1));
+  }
   /// m, m1 >= 0 with m + m1 = 1 to rounding; throws std::domain_error otherwise.
   EllipticModulus(const T& m, const T& m1) : m_(m), m1_(m1) {
     using std::abs;
@@ -201,7 +209,9 @@ class EllipticModulus {
 
   T m_, m1_;
   T kprime_{0}, K_{0}, D_{0}, agm_{1};
-  std::vector<T> agm_a_, agm_b_;
+  /// The AGM sequence, inline up to 12 steps (double: 4 at m1 = 1/2, 7 at 1e-10, 12 at 1e-300;
+  /// more on the heap): a modulus per residual evaluation then allocates nothing.
+  boost::container::small_vector<T, 12> agm_a_, agm_b_;
 };
 
 /// D, Pi of a circular characteristic n in (m, 1) and Pi of a negative one n = -nu at reduced
