@@ -9,6 +9,7 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -48,7 +49,13 @@ std::string solve_start(const ProblemSpec& spec, const BasinOptions& options, st
   const double second = options.axes[1].value(static_cast<int>(index % columns));
   return with_scalar_for_bits(options.precision_bits, [&]<class T>() {
     const BoundaryProblem<T> problem(spec);
-    const BoundaryProblem<double> problem_double(spec);
+    // In double the solver's double problem is this one (built once per start, not twice).
+    std::optional<BoundaryProblem<double>> in_double;
+    if constexpr (!std::is_same_v<T, double>) in_double.emplace(spec);
+    const BoundaryProblem<double>& problem_double = [&]() -> const BoundaryProblem<double>& {
+      if constexpr (std::is_same_v<T, double>) return problem;
+      else return *in_double;
+    }();
     std::vector<T> start = problem.start();
     start[static_cast<std::size_t>(unknown_index(problem.unknown_names(), options.axes[0].unknown))] = T(first);
     start[static_cast<std::size_t>(unknown_index(problem.unknown_names(), options.axes[1].unknown))] = T(second);

@@ -109,6 +109,7 @@ class LoadedModel {
  public:
   using End = LoadedEnd<D>;
   static constexpr bool unknowns_are_left_loads = false;
+  static constexpr bool residual_needs_position = false;  ///< end_residual reads M and the frame only
 
   LoadedModel(const RodAtClamp<D>& rod, const End& end, const D& EI, double& /*frame_adjustment*/) {
     using std::sqrt;
@@ -208,6 +209,7 @@ class PositionModel {
  public:
   using End = PositionEnd<D>;
   static constexpr bool unknowns_are_left_loads = false;
+  static constexpr bool residual_needs_position = true;
 
   PositionModel(const RodAtClamp<D>& rod, const End& end, const D& EI, double& /*frame_adjustment*/)
       : position_(end.position), tension_(end.tension / EI) {
@@ -282,6 +284,7 @@ template <class D>
 class LeftLoadsModel {
  public:
   static constexpr bool unknowns_are_left_loads = true;
+  static constexpr bool residual_needs_position = true;  ///< R(L) - R_R (position_residual)
 
   explicit LeftLoadsModel(const Vec3<D>& right_position) : position_(right_position) {}
   const std::vector<std::string>& unknown_names() const { return left_load_names(); }
@@ -452,19 +455,22 @@ class BoundaryProblem {
   /// The residual vector (num_residuals() entries) for the unknowns x.
   template <class S>
   void residual(const S* x, S* r) const {
-    end_residual<S>(end_state<S>(x), r);
+    end_residual<S>(end_state<S>(x, residual_needs_position()), r);
   }
   /// The state at s = L in the global frame (what residual() and ends() use): by the closed form;
   /// for the kinds whose unknowns are the left-end force and moment, in the weak-force regime
   /// (weak_force_regime: |moment| > 10^3 |force| max(1, L), or force = 0) or with the force within
   /// 1e-3 rad of d3L, by the Taylor integration from the left end instead, which is
   /// differentiable through force = 0 and force || d3L, where the closed form's axes are not.
+  /// Without `with_position` (the residual of a kind whose residual has no position), R is the
+  /// origin where the closed form would take it from M (ClosedFormRod(parameters, false)).
   template <class S>
-  RodIvpState<S> end_state(const S* x) const {
+  RodIvpState<S> end_state(const S* x, bool with_position = true) const {
     if (integrated(x)) return states<S>(x, {detail::cast<S>(rod_.length)})[0];
     // One closed-form state, without the vectors of states() (this is the residual's path).
     const PlacedRod<S> placed = place<S>(x);
-    return in_global_frame(placed, ClosedFormRod<S>(placed.parameters).state(detail::cast<S>(rod_.length)));
+    return in_global_frame(placed,
+                           ClosedFormRod<S>(placed.parameters, with_position).state(detail::cast<S>(rod_.length)));
   }
   /// The states at the arc lengths s (0 <= s[0] <= s[1] <= ... <= L) in the global frame, by the
   /// same route as end_state (closed form, or one integration with dense output). Scaled units.
@@ -507,6 +513,9 @@ class BoundaryProblem {
  private:
   bool unknowns_are_left_loads() const {
     return std::visit([](const auto& model) { return model.unknowns_are_left_loads; }, model_);
+  }
+  bool residual_needs_position() const {
+    return std::visit([](const auto& model) { return model.residual_needs_position; }, model_);
   }
   /// True where states() integrates from the left end instead of taking the closed form.
   template <class S>

@@ -91,6 +91,11 @@ class ClosedFormRod {
   /// numbers, b <= 0, F < 0, |z0| > 1, and InvalidInput("integrals", ...) for parameters whose
   /// terms over- or underflow T (no finite rod: |M|, |P| near sqrt of T's largest, b near 0).
   explicit ClosedFormRod(const RodParameters<T>& parameters);
+  /// Without `with_position`, states leave R = 0 where it would come from M and R_Z (in the
+  /// weak-force regime and at F = 0 it is still computed, and a rod coiled too far refused): no
+  /// complete D, no D(am u); everything else the same to the bit (what a residual of the end
+  /// frame and moment needs).
+  ClosedFormRod(const RodParameters<T>& parameters, bool with_position);
 
   /// The state at s (any real s; s < 0 continues the rod backwards); every number finite, else
   /// InvalidInput("s", ...): s not finite, a phase with no digit left (|u| eps > K), a weak-force
@@ -158,6 +163,7 @@ class ClosedFormRod {
   /// The state at sigma = scale() s of the rod of p_.
   RodState<T> scaled_state(const T& sigma) const;
 
+  bool with_position_ = true;
   RodParameters<T> given_;   ///< as given
   RodParameters<T> p_;       ///< F / c^2, Mz / c, M3 / c, P / c (c = scale_), the angles as given
   T scale_{1};
@@ -263,8 +269,11 @@ TopPair<T> separatrix_pair(const T& F, const T& a, const T& F_h_minus_one, const
 }  // namespace detail
 
 template <class T>
-ClosedFormRod<T>::ClosedFormRod(const RodParameters<T>& parameters)
-    : given_(parameters), p_(parameters) {
+ClosedFormRod<T>::ClosedFormRod(const RodParameters<T>& parameters) : ClosedFormRod(parameters, true) {}
+
+template <class T>
+ClosedFormRod<T>::ClosedFormRod(const RodParameters<T>& parameters, bool with_position)
+    : with_position_(with_position), given_(parameters), p_(parameters) {
   // Parameters whose terms over- or underflow T end in a modulus or a Carlson argument out of
   // its domain, or in non-finite roots or energy: refused, never NaN states (found by fuzzing).
   const char* const out_of_range = "the closed form over- or underflows at this precision (|Mz|, |M3|, |P| "
@@ -450,7 +459,7 @@ void ClosedFormRod<T>::initialise() {
   r.m = F * r.z2_minus_z1 / r.F_z3_minus_z1;
   r.m1 = r.F_z3_minus_z2 / r.F_z3_minus_z1;
   lambda_ = sqrt(r.F_z3_minus_z1 / 2);
-  modulus_ = EllipticModulus<T>(r.m, r.m1);
+  modulus_ = EllipticModulus<T>(r.m, r.m1, with_position_);
 
   // Removable poles: z2 = 1 with A = 0 (or z1 = -1 with B = 0) is reached and passed through.
   signed_at_top_ = (is_zero(A_) && r.one_minus_z2 == 0);
@@ -567,7 +576,7 @@ typename ClosedFormRod<T>::Phase ClosedFormRod<T>::phase(const T& u) const {
   const auto v = detail::carlson_rf_rj<T, 3>(cn2, dn * dn, T(1),
                                              {T(1), need1 ? p1 : T(1), with_N ? pN : T(1)});
   const T D_complete = modulus_.periodic() ? modulus_.D() : T(0);
-  out.D = sn3 * v.rj[0] / 3 + 2 * periods * D_complete;
+  out.D = with_position_ ? T(sn3 * v.rj[0] / 3 + 2 * periods * D_complete) : T(0);
   out.pix1 = need1 ? T(sn3 * v.rj[1] / 3 + 2 * periods * cpl_pix1_) : T(0);
   if (need2) {
     using std::atan;
@@ -735,10 +744,10 @@ RodState<T> ClosedFormRod<T>::scaled_state(const T& s_in) const {
                                   " periods): no digit of the phase is left at this precision");
     const Phase ph = phase(u);
     st = angles_and_frame(s, ph);
-    RZ = r.z1 * s + r.z2_minus_z1 * (ph.D - phase0_.D) / lambda_;
+    RZ = with_position_ ? T(r.z1 * s + r.z2_minus_z1 * (ph.D - phase0_.D) / lambda_) : T(0);
   }
   if (p_.F > 0 && !weak_force_regime(p_.F, T(sqrt(M0_.squaredNorm())), s)) {
-    st.R = Vec3<T>((st.M[1] - M0_[1]) / p_.F, (M0_[0] - st.M[0]) / p_.F, RZ);
+    st.R = with_position_ ? Vec3<T>((st.M[1] - M0_[1]) / p_.F, (M0_[0] - st.M[0]) / p_.F, RZ) : Vec3<T>::Zero();
   } else if (p_.F > 0) {
     // Weak force: (M(0) - M(s))/F would lose log10(|M|/(F s)) digits; the state is integrated
     // instead (at the working precision, O(|s| (|M| + lambda)) work).

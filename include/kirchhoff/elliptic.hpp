@@ -68,8 +68,9 @@ class EllipticModulus {
     agm_a_.push_back(T(1));
     agm_b_.push_back(T(1));
   }
-  /// m, m1 >= 0 with m + m1 = 1 to rounding; throws std::domain_error otherwise.
-  EllipticModulus(const T& m, const T& m1) : m_(m), m1_(m1) {
+  /// m, m1 >= 0 with m + m1 = 1 to rounding; throws std::domain_error otherwise. Without
+  /// `with_D`, D() is left 0 (a Carlson loop saved where only the frame is wanted).
+  EllipticModulus(const T& m, const T& m1, bool with_D = true) : m_(m), m1_(m1) {
     using std::abs;
     using std::sqrt;
     if (!(m >= 0) || !(m1 >= 0) || !is_finite(m) || !is_finite(m1) ||
@@ -94,7 +95,8 @@ class EllipticModulus {
       a = c;
     }
     K_ = ScalarTraits<T>::pi() / (2 * agm_);
-    D_ = detail::use_fast_mpfr<T>() ? complete_D_by_agm() : T(detail::carlson_rd<T>(T(0), m1_, T(1)) / 3);
+    if (with_D)
+      D_ = detail::use_fast_mpfr<T>() ? complete_D_by_agm() : T(detail::carlson_rd<T>(T(0), m1_, T(1)) / 3);
   }
 
   const T& m() const { return m_; }
@@ -105,7 +107,7 @@ class EllipticModulus {
   const T& K() const { return K_; }
   /// sqrt(m1); only when periodic().
   const T& kprime() const { return kprime_; }
-  /// Complete D(m) = (K - E)/m; only when periodic().
+  /// Complete D(m) = (K - E)/m; only when periodic() (0 when built without it).
   const T& D() const { return D_; }
   /// AGM(1, k') = pi / (2K); only when periodic().
   const T& agm() const { return agm_; }
