@@ -5,10 +5,13 @@
 
 #include <gtest/gtest.h>
 
+#include <ceres/jet.h>
+
 #include <cmath>
 #include <cstdio>
 #include <random>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "kirchhoff/closed_form.hpp"
@@ -84,6 +87,52 @@ TEST(ClosedForm, AgreesWithRk8pdAtRandomParameters) {
 
 /// The initial state is the one the parameters describe: z0, d3(0), M3 = M.d3, Mz = M.Z,
 /// beta'(0) = P from z' = (kappa x d3).Z = -sin(beta0) P, and the angles alpha0, gamma0.
+/// The rod without position (what a clamped-loaded residual builds) holds the same state to the
+/// bit but R, in double and in the Jets of the ceres stage: R is 0 where it would come from M and
+/// D(am u), and the full one in the weak-force regime. 300 random rods at five arc lengths.
+template <class T>
+void expect_same_state_but_position(const RodParameters<T>& p, const std::vector<double>& arc) {
+  using std::sqrt;
+  const ClosedFormRod<T> full(p), frame_only(p, false);
+  const T M0 = sqrt(full.state(T(0)).M.squaredNorm());
+  const auto same = [](const T& a, const T& b) {
+    if constexpr (std::is_same_v<T, double>) {
+      return a == b;
+    } else {
+      return a.a == b.a && a.v == b.v;
+    }
+  };
+  for (double sd : arc) {
+    const T s(sd);
+    const RodState<T> a = full.state(s), b = frame_only.state(s);
+    EXPECT_TRUE(same(a.z, b.z) && same(a.alpha, b.alpha) && same(a.beta, b.beta) && same(a.gamma, b.gamma) &&
+                same(a.one_minus_z, b.one_minus_z) && same(a.one_plus_z, b.one_plus_z))
+        << "s = " << sd;
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_TRUE(same(a.kappa[i], b.kappa[i]) && same(a.d1[i], b.d1[i]) && same(a.d2[i], b.d2[i]) &&
+                  same(a.d3[i], b.d3[i]) && same(a.M[i], b.M[i]))
+          << "s = " << sd << ", component " << i;
+      const bool computed = weak_force_regime(p.F, M0, s);
+      EXPECT_TRUE(same(b.R[i], computed ? a.R[i] : T(0))) << "s = " << sd << ", R[" << i << "]";
+    }
+  }
+  EXPECT_EQ(to_double(frame_only.modulus().K()), to_double(full.modulus().K()));
+}
+
+TEST(ClosedForm, WithoutPositionTheSameStateButR) {
+  using Jet2 = ceres::Jet<double, 2>;
+  std::mt19937 g(29);
+  const std::vector<double> arc{0.0, 0.7, 3.1, 10.0, 20.0};
+  for (int i = 0; i < 300; ++i) {
+    RodParameters<double> p = random_parameters(g);
+    if (i % 10 == 0) p.F *= 1e-6;  // into the weak-force regime for some s
+    expect_same_state_but_position<double>(p, arc);
+    RodParameters<Jet2> pj{Jet2(p.twist_ratio), Jet2(p.F),  Jet2(p.Mz),     Jet2(p.M3, 0),
+                           Jet2(p.P, 1),        Jet2(p.z0), Jet2(p.alpha0), Jet2(p.gamma0)};
+    expect_same_state_but_position<Jet2>(pj, arc);
+  }
+}
+
 TEST(ClosedForm, InitialStateMatchesParameters) {
   std::mt19937 g(7);
   for (int i = 0; i < 200; ++i) {

@@ -76,6 +76,27 @@ TYPED_TEST(EllipticAccuracy, Carlson) { test::check_carlson<TypeParam>(kIntegral
 TYPED_TEST(EllipticAccuracy, Integrals) { test::check_integrals<TypeParam>(kIntegralUlps, 12); }
 TYPED_TEST(EllipticAccuracy, Jacobi) { test::check_jacobi<TypeParam>(kJacobiUlps, 13); }
 
+// The default modulus (what a ClosedFormRod holds before its own) is m = 0: the same K, AGM and
+// Jacobi functions as EllipticModulus(0, 1) to the bit, D = pi/4 within an ulp of the Carlson value;
+// a modulus built without D has D() = 0 and the same K and Jacobi functions.
+TEST(EllipticModulus, DefaultIsParameterZeroAndDIsOptional) {
+  const EllipticModulus<double> by_default, zero(0.0, 1.0), no_D(0.3, 0.7, false), with_D(0.3, 0.7);
+  EXPECT_EQ(by_default.m(), 0.0);
+  EXPECT_EQ(by_default.m1(), 1.0);
+  EXPECT_EQ(by_default.K(), zero.K());
+  EXPECT_EQ(by_default.agm(), zero.agm());
+  EXPECT_EQ(by_default.kprime(), zero.kprime());
+  EXPECT_LE(ulps(by_default.D(), exact_mpfr(zero.D())), 1.0);
+  EXPECT_EQ(no_D.D(), 0.0);
+  EXPECT_GT(with_D.D(), 0.0);
+  EXPECT_EQ(no_D.K(), with_D.K());
+  for (double u : {-7.5, -1.0, 0.0, 0.3, 2.0, 11.0}) {
+    const JacobiValues<double> a = by_default.sncndn(u), b = zero.sncndn(u), c = no_D.sncndn(u), d = with_D.sncndn(u);
+    EXPECT_TRUE(a.sn == b.sn && a.cn == b.cn && a.dn == b.dn) << "u = " << u;
+    EXPECT_TRUE(c.sn == d.sn && c.cn == d.cn && c.dn == d.dn) << "u = " << u;
+  }
+}
+
 // ---------------------------------------------------------------- ceres::Jet derivatives
 
 using Jet2 = ceres::Jet<double, 2>;
