@@ -496,10 +496,7 @@ class BoundaryProblem {
   /// The closed-form rod for the unknowns x.
   template <class S>
   PlacedRod<S> place(const S* x) const {
-    PlacedRod<S> placed = std::visit([&](const auto& model) { return model.template place<S>(rod_, x); }, model_);
-    placed.origin = detail::cast<S>(rod_.position);
-    placed.parameters.twist_ratio = detail::cast<S>(rod_.twist_ratio);
-    return placed;
+    return std::visit([&](const auto& model) { return place_by<S>(model, x); }, model_);
   }
   /// The residual vector (num_residuals() entries) for the unknowns x.
   template <class S>
@@ -515,11 +512,19 @@ class BoundaryProblem {
   /// origin where the closed form would take it from M (ClosedFormRod(parameters, false)).
   template <class S>
   RodIvpState<S> end_state(const S* x, bool with_position = true) const {
-    if (unknowns_are_left_loads()) return states<S>(x, {detail::cast<S>(rod_.length)})[0];
-    // One closed-form state, without the vectors of states() (this is the residual's path).
-    const PlacedRod<S> placed = place<S>(x);
-    return in_global_frame(placed,
-                           ClosedFormRod<S>(placed.parameters, with_position).state(detail::cast<S>(rod_.length)));
+    // By the model's type, so that a kind's x is read only as that kind's (a 2-unknown x never
+    // meets the left-load kinds' six reads, not even in the compiler's bounds analysis).
+    return std::visit(
+        [&](const auto& model) -> RodIvpState<S> {
+          if constexpr (std::decay_t<decltype(model)>::unknowns_are_left_loads) {
+            return states<S>(x, {detail::cast<S>(rod_.length)})[0];
+          } else {  // one closed-form state, without the vectors of states() (the residual's path)
+            const PlacedRod<S> placed = place_by<S>(model, x);
+            return in_global_frame(
+                placed, ClosedFormRod<S>(placed.parameters, with_position).state(detail::cast<S>(rod_.length)));
+          }
+        },
+        model_);
   }
   /// The states at the arc lengths s (0 <= s[0] <= s[1] <= ... <= L) in the global frame, by the
   /// same route as end_state (closed form, or one integration with dense output). Scaled units.
@@ -569,6 +574,14 @@ class BoundaryProblem {
  private:
   bool unknowns_are_left_loads() const {
     return std::visit([](const auto& model) { return model.unknowns_are_left_loads; }, model_);
+  }
+  /// The closed-form rod of `model` (the problem's own) for the unknowns x.
+  template <class S, class Model>
+  PlacedRod<S> place_by(const Model& model, const S* x) const {
+    PlacedRod<S> placed = model.template place<S>(rod_, x);
+    placed.origin = detail::cast<S>(rod_.position);
+    placed.parameters.twist_ratio = detail::cast<S>(rod_.twist_ratio);
+    return placed;
   }
   bool residual_needs_position() const {
     return std::visit([](const auto& model) { return model.residual_needs_position; }, model_);
