@@ -123,6 +123,7 @@ class LoadedModel {
  public:
   using End = LoadedEnd<D>;
   static constexpr bool unknowns_are_left_loads = false;
+  static constexpr bool residual_needs_position = false;  ///< end_residual reads M and the frame only
 
   LoadedModel(const RodAtClamp<D>& rod, const End& end, const D& EI, double& /*frame_adjustment*/) {
     using std::sqrt;
@@ -222,6 +223,7 @@ class PositionModel {
  public:
   using End = PositionEnd<D>;
   static constexpr bool unknowns_are_left_loads = false;
+  static constexpr bool residual_needs_position = true;
 
   PositionModel(const RodAtClamp<D>& rod, const End& end, const D& EI, double& /*frame_adjustment*/)
       : position_(end.position), tension_(end.tension / EI) {
@@ -296,6 +298,7 @@ template <class D>
 class LeftLoadsModel {
  public:
   static constexpr bool unknowns_are_left_loads = true;
+  static constexpr bool residual_needs_position = true;  ///< R(L) - R_R (position_residual)
 
   explicit LeftLoadsModel(const Vec3<D>& right_position) : position_(right_position) {}
   const std::vector<std::string>& unknown_names() const { return left_load_names(); }
@@ -395,16 +398,20 @@ void validate_rod(const Rod<T>& rod) {
   positive(rod.bending_stiffness, "rod.bending_stiffness");
 }
 
+/// A closed-form state (XYZ of `placed`) in the global frame.
+template <class S>
+RodIvpState<S> in_global_frame(const PlacedRod<S>& placed, const RodState<S>& st) {
+  const Mat3<S>& axes = placed.axes;
+  return {placed.origin + axes * st.R, axes * st.d1, axes * st.d2, axes * st.d3, axes * st.M};
+}
+
 /// The states of a placed closed-form rod at the arc lengths s, in the global frame.
 template <class S>
 std::vector<RodIvpState<S>> placed_states(const PlacedRod<S>& placed, const std::vector<S>& s) {
   const ClosedFormRod<S> rod(placed.parameters);
-  const Mat3<S>& axes = placed.axes;
   std::vector<RodIvpState<S>> out;
-  for (const S& si : s) {
-    const RodState<S> st = rod.state(si);
-    out.push_back({placed.origin + axes * st.R, axes * st.d1, axes * st.d2, axes * st.d3, axes * st.M});
-  }
+  out.reserve(s.size());
+  for (const S& si : s) out.push_back(in_global_frame(placed, rod.state(si)));
   return out;
 }
 
@@ -489,24 +496,35 @@ class BoundaryProblem {
   /// The closed-form rod for the unknowns x.
   template <class S>
   PlacedRod<S> place(const S* x) const {
-    PlacedRod<S> placed = std::visit([&](const auto& model) { return model.template place<S>(rod_, x); }, model_);
-    placed.origin = detail::cast<S>(rod_.position);
-    placed.parameters.twist_ratio = detail::cast<S>(rod_.twist_ratio);
-    return placed;
+    return std::visit([&](const auto& model) { return place_by<S>(model, x); }, model_);
   }
   /// The residual vector (num_residuals() entries) for the unknowns x.
   template <class S>
   void residual(const S* x, S* r) const {
-    end_residual<S>(end_state<S>(x), r);
+    end_residual<S>(end_state<S>(x, residual_needs_position()), r);
   }
   /// The state at s = L in the global frame (what residual() and ends() use): by the closed form;
   /// for the kinds whose unknowns are the left-end force and moment, in the weak-force regime
   /// (weak_force_regime: |moment| > 10^3 |force| max(1, L), or force = 0) or with the force within
   /// 1e-3 rad of d3L, by the Taylor integration from the left end instead, which is
   /// differentiable through force = 0 and force || d3L, where the closed form's axes are not.
+  /// Without `with_position` (the residual of a kind whose residual has no position), R is the
+  /// origin where the closed form would take it from M (ClosedFormRod(parameters, false)).
   template <class S>
-  RodIvpState<S> end_state(const S* x) const {
-    return states<S>(x, {detail::cast<S>(rod_.length)})[0];
+  RodIvpState<S> end_state(const S* x, bool with_position = true) const {
+    // By the model's type, so that a kind's x is read only as that kind's (a 2-unknown x never
+    // meets the left-load kinds' six reads, not even in the compiler's bounds analysis).
+    return std::visit(
+        [&](const auto& model) -> RodIvpState<S> {
+          if constexpr (std::decay_t<decltype(model)>::unknowns_are_left_loads) {
+            return states<S>(x, {detail::cast<S>(rod_.length)})[0];
+          } else {  // one closed-form state, without the vectors of states() (the residual's path)
+            const PlacedRod<S> placed = place_by<S>(model, x);
+            return in_global_frame(
+                placed, ClosedFormRod<S>(placed.parameters, with_position).state(detail::cast<S>(rod_.length)));
+          }
+        },
+        model_);
   }
   /// The states at the arc lengths s (0 <= s[0] <= s[1] <= ... <= L) in the global frame, by the
   /// same route as end_state (closed form, or one integration with dense output). Scaled units.
@@ -556,6 +574,17 @@ class BoundaryProblem {
  private:
   bool unknowns_are_left_loads() const {
     return std::visit([](const auto& model) { return model.unknowns_are_left_loads; }, model_);
+  }
+  /// The closed-form rod of `model` (the problem's own) for the unknowns x.
+  template <class S, class Model>
+  PlacedRod<S> place_by(const Model& model, const S* x) const {
+    PlacedRod<S> placed = model.template place<S>(rod_, x);
+    placed.origin = detail::cast<S>(rod_.position);
+    placed.parameters.twist_ratio = detail::cast<S>(rod_.twist_ratio);
+    return placed;
+  }
+  bool residual_needs_position() const {
+    return std::visit([](const auto& model) { return model.residual_needs_position; }, model_);
   }
   static detail::KindModel<D> make_model(const Problem<D>& problem, const detail::RodAtClamp<D>& rod,
                                          double& frame_adjustment);
