@@ -2,10 +2,14 @@
 # Reliability checks (README, "Fuzzing and sanitizers"), run by CI after the test suite (the README's
 # test command), on a machine after scripts/setup.sh:
 #   1. build-san/: one clang build with -DKIRCHHOFF_FUZZ=ON, so ASan + UBSan (fatal) + libFuzzer's
-#      coverage on every target: the whole test suite and the three fuzz targets (-O1: a third of
-#      -O3's compile time; the suite's checks do not depend on the optimisation);
+#      coverage on every target: the whole test suite and the three fuzz targets. -O2: at -O1
+#      clang leaves Eigen's and ceres::Jet's expression templates as calls, and the Jet-heavy
+#      robustness test ran > 100x its -O3 time (not done in 18 min; perf: Eigen evaluators and
+#      __sanitizer_cov_trace_cmp on top);
 #   2. its ctest suite under the sanitizers, but the package tests (label `package`: they build a
 #      consumer project against the installed, here sanitized, library without the sanitizers);
+#      the two tests that start 2 MPI ranks run last, with slow unwinding and OpenMPI's modules
+#      kept loaded, so that OpenMPI's own leaks carry frames lsan.supp can name;
 #   3. valgrind (memcheck) on `kirchhoff paper` from build/ (built here when missing);
 #   4. each fuzz target FUZZ_SECONDS (60) from the seed corpus of tests/fuzz/make_seeds.py.
 # Fails on any test failure, sanitizer report, valgrind error or fuzzer crash or timeout (the input
@@ -25,14 +29,19 @@ export LSAN_OPTIONS="suppressions=$source_dir/tests/sanitizer/lsan.supp:print_su
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$source_dir/tests/sanitizer/ubsan.supp"
 
 echo "== 1. clang ASan + UBSan + fuzzer build (build-san/)"
-cmake -S . -B build-san -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O1 -DNDEBUG" \
+cmake -S . -B build-san -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O2 -DNDEBUG" \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DKIRCHHOFF_FUZZ=ON \
   -DKIRCHHOFF_BUILD_BENCH=OFF -DKIRCHHOFF_BUILD_DOCS=OFF ${KIRCHHOFF_SAN_CMAKE_ARGS:-} | tail -n 1
 cmake --build build-san -j"$jobs"
 echo "-- built ($(elapsed))"
 
 echo "== 2. the test suite under ASan + UBSan"
-ctest --test-dir build-san --output-on-failure -j"$jobs" -LE '^package$'
+mpi_tests='^(BasinProgram\.TwoMpiRanksGiveTheMapOfOne|scene_mpi)$'
+ctest --test-dir build-san --output-on-failure -j"$jobs" -LE '^package$' -E "$mpi_tests"
+# OpenMPI unloads its MCA components at MPI_Finalize and is built without frame pointers: its
+# leaks' stacks would be one frame of an unknown module, which no suppression can name.
+ASAN_OPTIONS="$ASAN_OPTIONS:fast_unwind_on_malloc=0" OMPI_MCA_mca_base_component_disable_dlclose=1 \
+  ctest --test-dir build-san --output-on-failure -j"$jobs" -R "$mpi_tests"
 echo "-- sanitizer suite passed ($(elapsed))"
 
 echo "== 3. valgrind memcheck on kirchhoff paper (build/)"

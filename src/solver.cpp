@@ -19,6 +19,7 @@
 #include <functional>
 #include <new>
 #include <memory>
+#include <random>
 #include <sstream>
 #include <type_traits>
 
@@ -34,11 +35,12 @@ std::string to_string(SolveStatus status) {
 }
 
 namespace {
-constexpr std::array<std::pair<Stage, const char*>, 5> kStageNames{{{Stage::Simplex, "simplex"},
+constexpr std::array<std::pair<Stage, const char*>, 6> kStageNames{{{Stage::Simplex, "simplex"},
                                                                     {Stage::Ceres, "ceres"},
                                                                     {Stage::Polish, "polish"},
                                                                     {Stage::Continuation, "continuation"},
-                                                                    {Stage::MultipleShooting, "multiple-shooting"}}};
+                                                                    {Stage::MultipleShooting, "multiple-shooting"},
+                                                                    {Stage::Restarts, "restarts"}}};
 }  // namespace
 
 std::string to_string(Stage stage) {
@@ -105,6 +107,9 @@ void SolveOptions::validate() const {
   require(ms.segments >= 1 && ms.segments <= MultipleShootingOptions::kMaxSegments, "multiple_shooting.segments",
           "must be from 1 to 64");
   positive(ms.at_root_tolerance, "multiple_shooting.at_root_tolerance");
+  require(restarts.starts >= 1 && restarts.starts <= 1000, "restarts.starts", "must be from 1 to 1000");
+  require(restarts.max_evaluations >= 1, "restarts.max_evaluations", "must be >= 1");
+  positive(restarts.at_root_tolerance, "restarts.at_root_tolerance");
   positive(divergence_bound, "divergence_bound");
   require(std::isfinite(rank_threshold) && rank_threshold > 0 && rank_threshold < 1, "rank_threshold",
           "must be in (0, 1)");
@@ -495,6 +500,54 @@ std::vector<double> continuation_stage(const BoundaryProblem<double>& problem, s
   return x;
 }
 
+// --- Restarts: the local stages from starts scattered about the solve's start ---
+
+/// The restart points of RestartOptions about `start`, in order.
+std::vector<std::vector<double>> restart_points(const std::vector<double>& start, int count) {
+  std::mt19937_64 random(20261217);  // fixed: the same starts on every run
+  std::normal_distribution<double> normal;
+  std::vector<std::vector<double>> points(static_cast<std::size_t>(count), start);
+  for (int k = 0; k < count; ++k) {
+    const double scale = 3 * k < count ? 0.3 : (3 * k < 2 * count ? 1.0 : 3.0);
+    for (double& v : points[static_cast<std::size_t>(k)]) v += scale * normal(random) * (1 + std::abs(v));
+  }
+  return points;
+}
+
+std::vector<double> restarts_stage(const BoundaryProblem<double>& problem, std::vector<double> x,
+                                   const std::vector<double>& start, const SolveOptions& options, StageSummary& stage) {
+  const RestartOptions& o = options.restarts;
+  if (already_at_root(problem, x, o.at_root_tolerance, options,
+                      "already at a root (|r| <= at_root_tolerance in double): no restart", stage))
+    return x;
+  SolveOptions local = options;
+  local.stages = {Stage::Simplex, Stage::Ceres};
+  local.tolerance = std::max(options.tolerance, o.at_root_tolerance);
+  local.compute_rank = false;
+  std::vector<double> best = x;
+  double best_cost = cost_or_infinity(problem, x, options);
+  int tried = 0;
+  for (const std::vector<double>& from : restart_points(start, o.starts)) {
+    const int left = o.max_evaluations - stage.evaluations;
+    if (left <= 0) {
+      stage.termination = Termination::MaxEvaluations;
+      break;
+    }
+    local.max_evaluations = std::min(options.max_evaluations, left);
+    ++tried;
+    const SolveSummary<double> s = solve<double>(problem, problem, from, local);
+    for (const StageSummary& st : s.stages) stage.evaluations += st.evaluations;
+    if (s.status == SolveStatus::Converged) {
+      stage.message = "start " + std::to_string(tried) + " of " + std::to_string(o.starts) + " converged";
+      return s.unknowns;
+    }
+    const double c = cost_or_infinity(problem, s.unknowns, options);
+    if (c < best_cost) best_cost = c, best = s.unknowns;
+  }
+  stage.message = std::to_string(tried) + " of " + std::to_string(o.starts) + " starts tried, none converged";
+  return best;
+}
+
 // --- Multiple shooting: [0, L] in k segments, the interior nodes' states as unknowns ---
 
 /// Unknowns of one interior node: position (3), rotation vector of the frame relative to the
@@ -856,8 +909,9 @@ StageSummary run_stage(Stage which, std::vector<T>& x, const Cost& cost, const S
   x = body(stage);
   stage.seconds = seconds_since(ts);
   stage.final_cost = to_double(cost(x));
-  const bool budget_spent =
-      stage.evaluations >= options.max_evaluations || stage.termination == Termination::MaxEvaluations;
+  // restarts has a budget of its own (its starts' stages each get max_evaluations).
+  const int budget = which == Stage::Restarts ? options.restarts.max_evaluations : options.max_evaluations;
+  const bool budget_spent = stage.evaluations >= budget || stage.termination == Termination::MaxEvaluations;
   stage.termination = classify(std::isfinite(stage.final_cost), diverged(x, options.divergence_bound),
                                stage.final_cost, options.tolerance * options.tolerance / 2, budget_spent);
   return stage;
@@ -1053,6 +1107,12 @@ SolveSummary<T> solve(const BoundaryProblem<T>& problem, const BoundaryProblem<d
             return multiple_shooting_stage(problem_double, x, options, stage);
           } else {
             return convert<T>(multiple_shooting_stage(problem_double, to_doubles(x), options, stage));
+          }
+        case Stage::Restarts:
+          if constexpr (std::is_same_v<T, double>) {
+            return restarts_stage(problem_double, x, start, options, stage);
+          } else {
+            return convert<T>(restarts_stage(problem_double, to_doubles(x), to_doubles(start), options, stage));
           }
       }
       return x;

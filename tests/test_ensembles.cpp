@@ -1,9 +1,11 @@
 // The ensemble runner (threads, journal, resume, failures) and basins of convergence, in the
 // library and through `kirchhoff basin` (files, bad options, kill and resume, MPI ranks).
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -19,6 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ensembles/basin.hpp"
+#include "ensembles/output_file.hpp"
 #include "ensembles/runner.hpp"
 #include "support/program.hpp"
 #include "io/problem_io.hpp"
@@ -293,29 +296,36 @@ TEST(BasinProgram, BadOptionsExitTwoNamingTheOption) {
   EXPECT_NE(read(folder.path() / "stderr").find("--out"), std::string::npos);
 }
 
+/// Runs `kirchhoff arguments` (output into `log`) and sends it `signal_number` once its journal
+/// `journal` holds a few starts (> 2000 bytes); returns its wait status.
+int signal_once_journalled(const std::string& arguments, const std::filesystem::path& journal,
+                           const std::string& log, int signal_number) {
+  const std::string command = std::string("exec '") + KIRCHHOFF_PROGRAM + "' " + arguments + " >" + log + " 2>&1";
+  const pid_t child = fork();
+  if (child < 0) return -1;
+  if (child == 0) {
+    execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  for (int wait = 0; wait < 3000; ++wait) {
+    std::error_code error;
+    if (std::filesystem::exists(journal, error) && std::filesystem::file_size(journal, error) > 2000) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  kill(child, signal_number);
+  int status = 0;
+  waitpid(child, &status, 0);
+  return status;
+}
+
 TEST(BasinProgram, AKilledRunResumedGivesTheUninterruptedMap) {
   TemporaryFolder folder("kirchhoff-basin-resume");
   const std::string map = "basin " + kPaper + " --vary M3=-2:2,P=-2:2 --grid 12x12 --precision 256 --threads 2";
   const auto whole = folder.path() / "whole", cut = folder.path() / "cut";
   ASSERT_EQ(run_program(map + " --out " + whole.string(), folder.path()), 0);
   // The same map killed (SIGKILL) once a few starts are journalled, then resumed.
-  const std::string command = std::string("exec '") + KIRCHHOFF_PROGRAM + "' " + map + " --out " + cut.string() +
-                              " >/dev/null 2>&1";
-  const pid_t child = fork();
-  ASSERT_GE(child, 0);
-  if (child == 0) {
-    execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  const auto journal = cut / "starts.journal.rank0";
-  for (int wait = 0; wait < 3000; ++wait) {
-    std::error_code error;
-    if (std::filesystem::exists(journal, error) && std::filesystem::file_size(journal, error) > 2000) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  kill(child, SIGKILL);
-  int status = 0;
-  waitpid(child, &status, 0);
+  const int status =
+      signal_once_journalled(map + " --out " + cut.string(), cut / "starts.journal.rank0", "/dev/null", SIGKILL);
   ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended before it could be killed";
   EXPECT_FALSE(std::filesystem::exists(cut / "starts.csv"));
   ASSERT_EQ(run_program(map + " --resume --out " + cut.string(), folder.path()), 0) << read(folder.path() / "stderr");
@@ -324,6 +334,76 @@ TEST(BasinProgram, AKilledRunResumedGivesTheUninterruptedMap) {
   nlohmann::json b = nlohmann::json::parse(read(cut / "equilibria.json"));
   a.erase("seconds"), b.erase("seconds");
   EXPECT_EQ(a, b);
+}
+
+// A full disk while a result is written, simulated by RLIMIT_FSIZE (writes past 4 kB fail with
+// EFBIG, SIGXFSZ ignored): the write is reported naming the file, the complete file it would
+// have replaced is left as it was, and no temporary file is left behind.
+TEST(OutputFile, AFullDiskLeavesNoTruncatedFile) {
+  TemporaryFolder folder("kirchhoff-full-disk");
+  const std::string path = (folder.path() / "starts.csv").string();
+  ensembles::write_file_atomically(path, "index,M3\n0,1\n");
+  rlimit saved{};
+  ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &saved), 0);
+  rlimit small = saved;
+  small.rlim_cur = 4096;
+  const auto previous = signal(SIGXFSZ, SIG_IGN);
+  ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &small), 0);
+  std::string error;
+  try {
+    ensembles::write_file_atomically(path, std::string(100000, '1'));
+  } catch (const std::runtime_error& e) {
+    error = e.what();
+  }
+  setrlimit(RLIMIT_FSIZE, &saved);
+  signal(SIGXFSZ, previous);
+  EXPECT_NE(error.find(path), std::string::npos) << error;
+  EXPECT_NE(error.find("disk full"), std::string::npos) << error;
+  EXPECT_EQ(read(path), "index,M3\n0,1\n");
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(folder.path())) {
+    ++files;
+    EXPECT_EQ(entry.path().filename(), "starts.csv");
+  }
+  EXPECT_EQ(files, 1);
+}
+
+// An output folder that cannot be made (under a regular file; /proc even for root) or written is
+// refused before any work, naming the option.
+TEST(OutputFile, AnUnusableFolderIsRefusedNamingTheOption) {
+  TemporaryFolder folder("kirchhoff-bad-folder");
+  ensembles::write_file_atomically((folder.path() / "file").string(), "x");
+  for (const std::string& bad : {(folder.path() / "file" / "out").string(), std::string("/proc/kirchhoff-out")}) {
+    try {
+      ensembles::prepare_output_folder(bad, "--out");
+      ADD_FAILURE() << bad << " accepted";
+    } catch (const InvalidInput& e) {
+      EXPECT_EQ(e.field(), "--out") << e.what();
+    }
+  }
+}
+
+// SIGINT part-way: the starts already begun finish, the map is written with the rest `not-run`
+// (exit 1, the journal kept), and --resume completes it to the uninterrupted map.
+TEST(BasinProgram, InterruptedBySigintWritesWhatIsDoneAndResumes) {
+  TemporaryFolder folder("kirchhoff-basin-sigint");
+  const std::string map = "basin " + kPaper + " --vary M3=-2:2,P=-2:2 --grid 12x12 --precision 256 --threads 2";
+  const auto whole = folder.path() / "whole", cut = folder.path() / "cut";
+  ASSERT_EQ(run_program(map + " --out " + whole.string(), folder.path()), 0);
+  const auto journal = cut / "starts.journal.rank0";
+  const int status = signal_once_journalled(map + " --out " + cut.string(), journal,
+                                            "'" + (folder.path() / "interrupted.out").string() + "'", SIGINT);
+  const std::string said = read(folder.path() / "interrupted.out");
+  ASSERT_TRUE(WIFEXITED(status)) << "not a clean exit on SIGINT: " << said;
+  if (said.find("interrupted:") == std::string::npos) GTEST_SKIP() << "the map finished before SIGINT: " << said;
+  EXPECT_EQ(WEXITSTATUS(status), 1) << said;
+  // Every row present, whole lines, the starts not run marked so; the journal kept for --resume.
+  const std::string csv = read(cut / "starts.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 145) << csv.substr(0, 300);
+  EXPECT_NE(csv.find(",not-run,"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(journal));
+  ASSERT_EQ(run_program(map + " --resume --out " + cut.string(), folder.path()), 0) << read(folder.path() / "stderr");
+  EXPECT_EQ(starts_without_seconds(cut / "starts.csv"), starts_without_seconds(whole / "starts.csv"));
 }
 
 #ifdef KIRCHHOFF_MPIEXEC

@@ -97,7 +97,7 @@ TEST(ProblemIo, ParsesThePaperProblemKeepingNumberTexts) {
   EXPECT_EQ(std::get<LoadedEnd<Decimal>>(problem.right).force[2].value, -2.0);
   EXPECT_EQ(problem.start.at("P").text, "-2.0");
   EXPECT_EQ(problem.solver.options.stages,
-            (std::vector<Stage>{Stage::Simplex, Stage::Ceres, Stage::Continuation}));  // default
+            (std::vector<Stage>{Stage::Simplex, Stage::Ceres, Stage::Continuation, Stage::Restarts}));  // default
   EXPECT_EQ(problem.solver.precision_bits, 53);
 
   const ProblemSpec full = io::parse_problem_text(kPaperProblem.dump());

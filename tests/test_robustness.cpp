@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <numeric>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -84,9 +86,15 @@ struct Tally {
   int posed = 0, solved = 0, false_successes = 0;
 };
 
-/// Solves kRodsPerKind random problems of each kind (the same ones for every call) with `stages`.
-std::map<ProblemKind, Tally> run_random_problems(const std::vector<Stage>& stages) {
-  std::mt19937_64 random(20261216);
+/// The seed of the README's table; kHoldoutSeed draws problems no stage was tried on before it was built.
+constexpr std::uint64_t kTableSeed = 20261216, kHoldoutSeed = 20261217;
+/// Solved of the holdout's 160 by the default pipeline (README, "Basins and robustness"; 157 without restarts).
+constexpr double kHoldoutDefaultSolved = 160;
+
+/// Solves kRodsPerKind random problems of each kind (the same ones for every call with the same
+/// seed) with `stages`.
+std::map<ProblemKind, Tally> run_random_problems(const std::vector<Stage>& stages, std::uint64_t seed = kTableSeed) {
+  std::mt19937_64 random(seed);
   SolveOptions options;
   options.stages = stages;
   options.tolerance = 1e-10;
@@ -139,12 +147,77 @@ double report(const std::string& name, const std::map<ProblemKind, Tally>& tally
 
 TEST(Robustness, RandomProblemsOfEveryKindFromTheDefaultStart) {
   const double local = report("simplex, ceres", run_random_problems({Stage::Simplex, Stage::Ceres}));
-  const double best = report("default (+ continuation)", run_random_problems(SolveOptions{}.stages));
-  // The README's figures: 140 of 160 (87.5 %) by the local stages, 154 of 160 (96.2 %) by the
-  // default pipeline; the default must never solve fewer than the local stages alone.
+  const double homotopy = report("simplex, ceres, continuation",
+                                 run_random_problems({Stage::Simplex, Stage::Ceres, Stage::Continuation}));
+  const double best = report("default (+ restarts)", run_random_problems(SolveOptions{}.stages));
+  // The README's figures: 140 of 160 (87.5 %) by the local stages, 154 of 160 (96.2 %) with the
+  // continuation stage, 160 of 160 by the default pipeline (restarts last); a later stage never
+  // solves fewer.
   EXPECT_GE(local, 140.0 / 160 - 1e-12);
-  EXPECT_GE(best, 154.0 / 160 - 1e-12);
-  EXPECT_GE(best, local);
+  EXPECT_GE(homotopy, 154.0 / 160 - 1e-12);
+  EXPECT_GE(best, 160.0 / 160 - 1e-12);
+  EXPECT_GE(homotopy, local);
+  EXPECT_GE(best, homotopy);
+}
+
+// The same generator with another seed: 160 problems drawn after the restarts stage was built
+// (its starts and scales were chosen on the table's seed), so that its share is not fitted.
+TEST(Robustness, RandomProblemsOfAnotherSeedFromTheDefaultStart) {
+  const double homotopy = report("holdout: simplex, ceres, continuation",
+                                 run_random_problems({Stage::Simplex, Stage::Ceres, Stage::Continuation}, kHoldoutSeed));
+  const double best = report("holdout: default (+ restarts)", run_random_problems(SolveOptions{}.stages, kHoldoutSeed));
+  EXPECT_GE(best, kHoldoutDefaultSolved / 160 - 1e-12);
+  EXPECT_GE(best, homotopy);
+}
+
+// The restarts stage: deterministic (the same starts, the same answer), a no-op at a root, and
+// its options checked by name.
+TEST(Robustness, RestartsAreDeterministicAndOnlyRunAwayFromARoot) {
+  std::mt19937_64 random(kTableSeed);
+  std::optional<ProblemSpec> spec;
+  SolveOptions options;
+  options.tolerance = 1e-10;
+  // The first clamped-position problem of the table the local stages and continuation leave.
+  while (true) {
+    spec = pose(random_rod(random), ProblemKind::ClampedPosition);
+    if (!spec) continue;
+    const BoundaryProblem<double> problem(*spec);
+    options.stages = {Stage::Simplex, Stage::Ceres, Stage::Continuation};
+    if (solve<double>(problem, problem, problem.start(), options).status != SolveStatus::Converged) break;
+  }
+  const BoundaryProblem<double> problem(*spec);
+  options.stages = SolveOptions{}.stages;
+  const SolveSummary<double> a = solve<double>(problem, problem, problem.start(), options);
+  const SolveSummary<double> b = solve<double>(problem, problem, problem.start(), options);
+  ASSERT_EQ(a.status, SolveStatus::Converged) << a.BriefReport();
+  EXPECT_EQ(a.unknowns, b.unknowns);
+  ASSERT_EQ(a.stages.back().stage, Stage::Restarts);
+  EXPECT_NE(a.stages.back().message.find("converged"), std::string::npos) << a.stages.back().message;
+  const std::vector<double> r = shooting_residual(problem, a.unknowns);  // the independent re-check
+  EXPECT_LT(std::sqrt(std::inner_product(r.begin(), r.end(), r.begin(), 0.0)), 1e-7);
+  // At the root: the stage leaves the unknowns alone.
+  options.stages = {Stage::Restarts};
+  const SolveSummary<double> at_root = solve<double>(problem, problem, a.unknowns, options);
+  EXPECT_EQ(at_root.unknowns, a.unknowns);
+  EXPECT_EQ(at_root.stages[0].evaluations, 0);
+  // A budget too small for one start: not converged, never a false success.
+  options.restarts.max_evaluations = 1;
+  const SolveSummary<double> starved = solve<double>(problem, problem, problem.start(), options);
+  EXPECT_NE(starved.status, SolveStatus::Converged);
+  // Options named.
+  EXPECT_EQ(stage_from_string("restarts"), Stage::Restarts);
+  EXPECT_EQ(to_string(Stage::Restarts), "restarts");
+  for (int starts : {0, 1001}) {
+    SolveOptions o;
+    o.restarts.starts = starts;
+    EXPECT_EQ(test::invalid_field(o), "solver.restarts.starts") << starts;
+  }
+  SolveOptions o;
+  o.restarts.max_evaluations = 0;
+  EXPECT_EQ(test::invalid_field(o), "solver.restarts.max_evaluations");
+  o = SolveOptions{};
+  o.restarts.at_root_tolerance = -1;
+  EXPECT_EQ(test::invalid_field(o), "solver.restarts.at_root_tolerance");
 }
 
 // The multiple-shooting stage (2 segments, its default) on the same problems: after the local

@@ -162,6 +162,30 @@ TEST(WeakForce, AnIterateCoiledTooFarIsRefused) {
   std::vector<double> r;
   EXPECT_FALSE(detail::try_residual(problem, {0, 0, 0, 0, 5e7, 0}, r));
   EXPECT_TRUE(detail::try_residual(problem, {0, 0, 0, 0, 1e3, 0}, r));
+  // Refused before the integration starts (expected_taylor_steps), not after kWeakForceSteps
+  // steps of it: the solve of tests/fuzz/regressions/solve/huge-length-tiny-force-slow (L = 8e165,
+  // F = 2e-308) spent seconds per evaluation that way.
+  const std::vector<double> coiled{0, 0, 0, 0, 5e7, 0};
+  r.assign(static_cast<std::size_t>(problem.num_residuals()), 0);
+  try {
+    problem.residual<double>(coiled.data(), r.data());
+    ADD_FAILURE() << "a rod coiled 5e7 rad was integrated";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("would take about"), std::string::npos) << error.what();
+  }
+}
+
+// The up-front step estimate sees a force or moment whose squared norm underflows: the fuzz
+// finding above (L = 8.5e165, force 2.25e-308) computed |force| = 0 and integrated 50000 steps.
+TEST(WeakForce, StepEstimateDoesNotUnderflow) {
+  const double length = 8.4694469245765283e165, force = 2.2508144829637178e-308, moment = 1.7957041373733899e-307;
+  const double expected = 5 * length * (moment + std::sqrt(force));
+  EXPECT_NEAR(expected_taylor_steps(Vec3<double>(0, force, 0), Vec3<double>(0, 0, moment), 1.0, length), expected,
+              1e-14 * expected);
+  EXPECT_NEAR(norm_without_underflow(Vec3<double>(3e-300, 4e-300, 0)), 5e-300, 1e-314);
+  EXPECT_EQ(norm_without_underflow(Vec3<double>(0, 0, 0)), 0.0);
+  // The twist: b = 1e-3 multiplies the moment's share by 1000.
+  EXPECT_NEAR(expected_taylor_steps(Vec3<double>(0, 0, 0), Vec3<double>(0, 0, 2), 1e-3, -3.0), 5 * 3 * 2000, 1e-9);
 }
 
 INSTANTIATE_TEST_SUITE_P(

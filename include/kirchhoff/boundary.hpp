@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 #include <tuple>
 #include <type_traits>
@@ -432,8 +433,12 @@ std::vector<RodIvpState<S>> states_from_left_end(const RodIvpState<S>& left, con
   // regime (their derivatives at 0 are not used).
   const S F = sqrt(force.squaredNorm()), across = sqrt(force.cross(left.d3).squaredNorm());
   if (weak_force_regime(F, S(sqrt(left.M.squaredNorm())), length) || across * 1000 <= F) {
-    // At most kWeakForceSteps steps (about 5 |M| L are needed, |M| L <~ 10^4): an iterate coiled
-    // further is refused (not evaluable) instead of costing seconds per evaluation.
+    // At most kWeakForceSteps steps (expected_taylor_steps): an iterate coiled further is refused
+    // (not evaluable) before the integration starts, instead of costing seconds per evaluation.
+    const double steps = expected_taylor_steps(force, left.M, twist_ratio, length);
+    if (!(steps <= static_cast<double>(kWeakForceSteps)))
+      throw std::runtime_error("the rod's Taylor integration would take about " + std::to_string(steps) +
+                               " steps, more than " + std::to_string(kWeakForceSteps));
     TaylorOptions options;
     options.max_steps = kWeakForceSteps;
     TaylorIvp<S> ivp(force, twist_ratio, options);

@@ -200,6 +200,32 @@ bool weak_force_regime(const T& F, const T& moment_norm, const T& s) {
 /// about 5 |M| |s| are needed, so |M| |s| <~ 10^4; further is refused instead of costing seconds.
 inline constexpr long kWeakForceSteps = 50000;
 
+/// |v| without the underflow of v.squaredNorm() (components below ~1e-154 in double, whose
+/// squares flush to 0): scaled by the largest component.
+template <class T>
+T norm_without_underflow(const Vec3<T>& v) {
+  using std::abs;
+  using std::sqrt;
+  const T largest = std::max({T(abs(v[0])), T(abs(v[1])), T(abs(v[2]))});
+  if (largest == 0) return largest;
+  return largest * sqrt(Vec3<T>(v / largest).squaredNorm());
+}
+
+/// The Taylor steps a weak-force integration over |s| under `force` from `moment` is expected to
+/// take: about 5 per radian turned, and the frame turns by at most |s| (|M| / min(b, 1) + sqrt F)
+/// rad (|kappa| <= |M| / min(b, 1): the twist M3 / b spins the frame fast where b is small; the
+/// force bends it at a rate ~ sqrt F). Past kWeakForceSteps the integration is refused before it
+/// starts (a wild iterate of a solve, a coiled rod): bounded time per state. The norms do not
+/// underflow (a force of 2e-308 over s = 8e165 turns 1e12 rad). NaN where an input is.
+template <class T>
+double expected_taylor_steps(const Vec3<T>& force, const Vec3<T>& moment, const T& twist_ratio, const T& s) {
+  using std::abs;
+  using std::min;
+  using std::sqrt;
+  const T F = norm_without_underflow(force), M = norm_without_underflow(moment);
+  return 5 * to_double(T(abs(s) * (M / min<T>(twist_ratio, T(1)) + sqrt(F))));
+}
+
 namespace detail {
 
 /// The root of Q(w) = ((c3 w + c2) w + c1) w + c0 in [lo, hi] where Q changes sign (rising:
@@ -655,13 +681,9 @@ Vec3<T> ClosedFormRod<T>::position_by_integration(const T& s) const {
   using std::sqrt;
   const bool backwards = s < 0;
   const T sign = backwards ? T(-1) : T(1);
-  // About 5 Taylor steps per radian turned (|s| (|kappa| + sqrt F), |kappa| <= |M| / min(b, 1):
-  // the twist kappa3 = M3 / b spins the frame fast where b is small); past kWeakForceSteps of them
-  // the rod is refused at once (a wild iterate of a solve, a coiled rod): bounded time per state.
-  using std::min;
-  const T turned = abs(s) * (sqrt(M0_.squaredNorm()) / min<T>(p_.twist_ratio, T(1)) + sqrt(p_.F));
-  if (!(5 * turned <= T(static_cast<double>(kWeakForceSteps))))
-    throw InvalidInput("s", "the weak-force rod turns " + std::to_string(to_double(turned)) +
+  const double steps = expected_taylor_steps(Vec3<T>(T(0), T(0), p_.F), M0_, p_.twist_ratio, s);
+  if (!(steps <= static_cast<double>(kWeakForceSteps)))
+    throw InvalidInput("s", "the weak-force rod turns " + std::to_string(steps / 5) +
                                 " rad by s: more than its Taylor integration's " + std::to_string(kWeakForceSteps) +
                                 " steps allow");
   const RodIvpState<T> start{Vec3<T>::Zero(), d10_, sign * d20_, sign * d30_, sign * M0_};

@@ -126,11 +126,7 @@ class EllipticModulus {
     if constexpr (std::is_same_v<T, Mpfr>) {
       const bool by_agm = detail::use_fast_mpfr<T>() &&
                           std::all_of(p.begin(), p.end(), [](const T& pk) { return pk >= T(1) / 1024 && pk <= 1; });
-      if (by_agm) {
-        std::array<T, N> out;
-        for (std::size_t k = 0; k < N; ++k) out[k] = complete_rj_by_agm(p[k]);
-        return out;
-      }
+      if (by_agm) return complete_rj_by_agm(p);
     }
     return detail::carlson_rf_rj<T, N>(T(0), m1_, T(1), p).rj;
   }
@@ -200,28 +196,48 @@ class EllipticModulus {
     return K_ * sum;
   }
 
-  T complete_rj_by_agm(const T& p_in) const {
+  /// complete_rj's AGM of Pi for every p_k at once: one AGM of (1, k') carries the p_j, Q_j, S
+  /// recurrences of each p_k, each frozen once its Q_j is below eps S.
+  template <std::size_t N>
+  std::array<T, N> complete_rj_by_agm(const std::array<T, N>& p_in) const {
     using std::abs;
     using std::sqrt;
-    T value;
+    std::array<T, N> value;
     {
       const MpfrPrecisionGuard guard(ScalarTraits<T>::bits() + 24);
       const T eps = ScalarTraits<T>::epsilon();
-      const T p = at_working_precision(p_in);
-      T a(1), g = sqrt(at_working_precision(m1_)), pj = sqrt(p), Q(1), S(0);
+      std::array<T, N> p, pj, Q, S;
+      std::array<bool, N> done{};
+      for (std::size_t k = 0; k < N; ++k) {
+        p[k] = at_working_precision(p_in[k]);
+        pj[k] = sqrt(p[k]);
+        Q[k] = T(1);
+        S[k] = T(0);
+      }
+      T a(1), g = sqrt(at_working_precision(m1_));
       for (int j = 0; j < 64 + ScalarTraits<T>::bits(); ++j) {
-        const T ag = a * g, pj2 = pj * pj;
-        S += Q;
-        Q *= (pj2 - ag) / (2 * (pj2 + ag));
-        pj = (pj2 + ag) / (2 * pj);
+        const T ag = a * g;
+        bool all_done = true;
+        for (std::size_t k = 0; k < N; ++k) {
+          if (done[k]) continue;
+          const T pj2 = pj[k] * pj[k];
+          S[k] += Q[k];
+          Q[k] *= (pj2 - ag) / (2 * (pj2 + ag));
+          pj[k] = (pj2 + ag) / (2 * pj[k]);
+          all_done = all_done && abs(Q[k]) <= eps * S[k];
+        }
         const T next = (a + g) / 2;
         g = sqrt(ag);
         a = next;
-        if (abs(Q) <= eps * S && abs(a - g) <= eps * a) break;
+        if (abs(a - g) > eps * a) continue;
+        for (std::size_t k = 0; k < N; ++k) done[k] = done[k] || abs(Q[k]) <= eps * S[k];
+        if (all_done) break;
       }
-      value = 3 * ScalarTraits<T>::pi() * S / (2 * (a + g) * p);  // 3 K S / (2p), K = pi / (2 AGM), AGM = (a + g) / 2
+      // 3 K S / (2p), K = pi / (2 AGM), AGM = (a + g) / 2
+      for (std::size_t k = 0; k < N; ++k) value[k] = 3 * ScalarTraits<T>::pi() * S[k] / (2 * (a + g) * p[k]);
     }
-    return at_working_precision(value);
+    for (T& v : value) v = at_working_precision(v);
+    return value;
   }
 
   static JacobiValues<T> separatrix(const T& u) {

@@ -27,11 +27,17 @@ enum class Stage {
   /// conditions and the problem's end residual, in double; returns the problem's unknowns. Like
   /// continuation, run only where the unknowns are not yet at a root.
   MultipleShooting,
+  /// Restarts: the local stages (simplex, ceres, in double) from further starts scattered about
+  /// the solve's start (RestartOptions), until one converges. Like continuation, run only where
+  /// the unknowns are not yet at a root: the last resort of the default pipeline, for the starts
+  /// that end in a local minimum of |r| (clamped-position's straight-rod start sits at the pole
+  /// z = 1 of its unknowns, where Mz = M3).
+  Restarts,
 };
-/// "simplex", "ceres", "polish", "continuation", "multiple-shooting".
+/// "simplex", "ceres", "polish", "continuation", "multiple-shooting", "restarts".
 std::string to_string(Stage stage);
 /// Throws InvalidInput(field, ...) for a name other than simplex, ceres, polish, continuation,
-/// multiple-shooting.
+/// multiple-shooting, restarts.
 Stage stage_from_string(const std::string& name, const std::string& field = "solver.stages");
 
 /// Why a stage or a solve stopped.
@@ -89,6 +95,17 @@ struct MultipleShootingOptions {
   double at_root_tolerance = 1e-9;
 };
 
+/// Stage::Restarts. Start k of `starts` is x0_j + scale g_kj (1 + |x0_j|) about the solve's start
+/// x0, g the standard normal deviates of one fixed-seed sequence (the same starts on every run,
+/// thread and rank), scale 0.3 for the first third, 1 for the second, 3 for the rest: near first.
+struct RestartOptions {
+  int starts = 24;              ///< restart points, 1 to 1000
+  int max_evaluations = 50000;  ///< of all its starts together (each start's stages: max_evaluations each)
+  /// The stage runs only where |r| in double is above max(tolerance, at_root_tolerance), and a
+  /// start's local stages aim at that.
+  double at_root_tolerance = 1e-9;
+};
+
 /// The polish stage (Newton at the working precision).
 struct PolishOptions {
   int max_iterations = 40;      ///< Newton steps
@@ -100,8 +117,9 @@ struct PolishOptions {
 /// with its default. validate() checks them; solve() calls it.
 struct SolveOptions {
   /// Each at most once, in order. The default was measured best on basins of the paper's example
-  /// (README, "Basins"): the local stages, then the length/right-end homotopy where they failed.
-  std::vector<Stage> stages{Stage::Simplex, Stage::Ceres, Stage::Continuation};
+  /// and on random problems (README, "Basins"): the local stages, then the length/right-end
+  /// homotopy where they failed, then restarts where that failed too.
+  std::vector<Stage> stages{Stage::Simplex, Stage::Ceres, Stage::Continuation, Stage::Restarts};
   double tolerance = 1e-12;     ///< target for the residual norm (scaled units)
   int max_evaluations = 5000;   ///< per stage, residual evaluations (a Jacobian counts as one)
   SimplexOptions simplex;       ///< the simplex stage
@@ -109,6 +127,7 @@ struct SolveOptions {
   PolishOptions polish;         ///< the polish stage
   ContinuationOptions continuation;  ///< the continuation stage
   MultipleShootingOptions multiple_shooting;  ///< the multiple-shooting stage
+  RestartOptions restarts;      ///< the restarts stage
   /// Deflation (Farrell, Birkisson & Funke 2015): known roots (in the order of the unknowns,
   /// scaled units) that the simplex and ceres stages are pushed away from, by minimising
   /// m(x) r(x) with m(x) = prod_i (1 / |x - x_i|^2 + deflation_shift), so that a solve from

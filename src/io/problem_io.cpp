@@ -329,6 +329,11 @@ SolverSpec read_solver(const json& node, const std::string& path, const std::set
     read_optional(r, "segments", o.multiple_shooting.segments);
     read_optional(r, "at_root_tolerance", o.multiple_shooting.at_root_tolerance);
   });
+  stage_object("restarts", [&](ObjectReader& r) {
+    read_optional(r, "starts", o.restarts.starts);
+    read_optional(r, "max_evaluations", o.restarts.max_evaluations);
+    read_optional(r, "at_root_tolerance", o.restarts.at_root_tolerance);
+  });
   reader.finish();
   o.validate();
   return solver;
@@ -338,7 +343,7 @@ SolverSpec read_solver(const json& node, const std::string& path, const std::set
 const std::set<std::string>& problem_solver_keys() {
   static const std::set<std::string> keys{"stages",   "precision_bits",   "tolerance",      "max_evaluations",
                                           "simplex",  "ceres",            "polish",         "divergence_bound",
-                                          "rank_threshold", "continuation",   "multiple_shooting"};
+                                          "rank_threshold", "continuation",   "multiple_shooting", "restarts"};
   return keys;
 }
 

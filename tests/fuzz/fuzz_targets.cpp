@@ -183,7 +183,7 @@ SolveOptions short_solve_options(ByteSource& in) {
   const std::uint8_t stages = in.byte();
   options.stages.clear();
   int bit = 0;
-  for (const Stage stage : {Stage::Simplex, Stage::Ceres, Stage::Continuation, Stage::Polish})
+  for (const Stage stage : {Stage::Simplex, Stage::Ceres, Stage::Continuation, Stage::Polish, Stage::Restarts})
     if (stages & (1u << bit++)) options.stages.push_back(stage);
   if (options.stages.empty()) options.stages = {Stage::Simplex, Stage::Ceres};
   options.max_evaluations = 1 + in.byte() % 16;

@@ -87,6 +87,8 @@ struct CarlsonValues {
 
 template <class T, std::size_t N>
 CarlsonValues<T, N> carlson_rf_rj(T x, T y, T z, std::array<T, N> p) {
+  for (const T& pk : p)
+    if (!(pk > 0)) throw std::domain_error("carlson_rf_rj: p must be positive");
   if constexpr (std::is_same_v<T, Mpfr>) {
     // From kArbCarlsonBits on, Arb on the fast engine (mpfr_fast.hpp); this loop where it declines.
     if (use_fast_mpfr<T>() && ScalarTraits<T>::bits() >= kArbCarlsonBits) {
@@ -94,7 +96,6 @@ CarlsonValues<T, N> carlson_rf_rj(T x, T y, T z, std::array<T, N> p) {
       std::array<mpfr_srcptr, N> p_raw;
       std::array<mpfr_ptr, N> rj_raw;
       for (std::size_t k = 0; k < N; ++k) {
-        if (!(p[k] > 0)) throw std::domain_error("carlson_rf_rj: p must be positive");
         p_raw[k] = p[k].backend().data();
         rj_raw[k] = out.rj[k].backend().data();
       }
@@ -117,7 +118,6 @@ CarlsonValues<T, N> carlson_rf_rj(T x, T y, T z, std::array<T, N> p) {
   T qf = qscale * std::max({abs(af - x), abs(af - y), abs(af - z)});
   std::array<T, N> aj0, aj, delta, rc_sum, qj;
   for (std::size_t k = 0; k < N; ++k) {
-    if (!(p[k] > 0)) throw std::domain_error("carlson_rf_rj: p must be positive");
     aj0[k] = (x + y + z + 2 * p[k]) / 5;
     aj[k] = aj0[k];
     delta[k] = (p[k] - x) * (p[k] - y) * (p[k] - z);
