@@ -170,6 +170,26 @@ TEST(Robustness, RandomProblemsOfAnotherSeedFromTheDefaultStart) {
   EXPECT_GE(best, homotopy);
 }
 
+// The README's 4000 problems: seeds 1 to 25 of the same generator, by the default pipeline and by
+// it without restarts. About a minute, so run by hand:
+//   build/tests/test_robustness --gtest_also_run_disabled_tests --gtest_filter='*FourThousand*'
+TEST(Robustness, DISABLED_FourThousandProblemsOfTwentyFiveSeeds) {
+  const auto solved_over_seeds = [](const std::vector<Stage>& stages) {
+    int solved = 0;
+    for (std::uint64_t seed = 1; seed <= 25; ++seed)
+      for (const auto& [kind, t] : run_random_problems(stages, seed)) {
+        solved += t.solved;
+        EXPECT_EQ(t.false_successes, 0) << "seed " << seed << " " << to_string(kind);
+      }
+    return solved;
+  };
+  const int with_restarts = solved_over_seeds(SolveOptions{}.stages);
+  const int without = solved_over_seeds({Stage::Simplex, Stage::Ceres, Stage::Continuation});
+  std::printf("4000 problems: default %d, without restarts %d\n", with_restarts, without);
+  EXPECT_EQ(with_restarts, 3997);
+  EXPECT_EQ(without, 3856);
+}
+
 // The restarts stage: deterministic (the same starts, the same answer), a no-op at a root, and
 // its options checked by name.
 TEST(Robustness, RestartsAreDeterministicAndOnlyRunAwayFromARoot) {

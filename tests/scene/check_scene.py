@@ -9,7 +9,8 @@ MODE:
   frames    a scene with output.frames: d1, d2, d3 point data, orthonormal, d3 the tangent
   input     defaults merged into each rod (the rod's keys win, objects merged key by key) and
             bad input: exit 2 with one line naming the field
-  resume    kill -9 part-way, --resume: the same rods.csv (apart from seconds), vtp and obj
+  resume    kill -9 part-way, --resume: the same rods.csv (apart from seconds), vtp and obj;
+            SIGINT part-way: exit 1, every row written (not-run), --resume: the same rods.csv
   mpi       mpirun -np 2: the same files as one process (skipped without mpirun)
   pictures  solve --png and paper's paper_rods.png decoded, with more than a few colours
 Standard library only, plus python3-vtk9 for the VTK reader.
@@ -357,6 +358,25 @@ def mode_resume(tmp):
     for name in ("scene.vtp", "scene.obj"):
         check(open(os.path.join(full, name)).read() == open(os.path.join(cut, name)).read(), name + " differs after --resume")
     print("killed after %d of 3000 rods; resumed: %s" % (done, result.stdout.splitlines()[1].strip()))
+    # SIGINT part-way: the rods begun finish, every file is written with the rest `not-run`
+    # (exit 1, the journal kept), and --resume completes it to the uninterrupted scene.
+    stopped = os.path.join(tmp, "stopped")
+    process = subprocess.Popen([ARGS.program, "scene", source, "--out", stopped, "--threads", "2"],
+                               stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+    journal = os.path.join(stopped, "rods.journal.rank0")
+    deadline = time.time() + 60
+    while time.time() < deadline and (not os.path.exists(journal) or os.path.getsize(journal) < 200000):
+        time.sleep(0.02)
+    process.send_signal(signal.SIGINT)
+    said = process.communicate()[0]
+    check(process.returncode == 1 and "interrupted:" in said, "SIGINT: exit %d, %s" % (process.returncode, said))
+    rows = read_rows(os.path.join(stopped, "rods.csv"))
+    check(len(rows) == 3000 and any(r["status"] == "not-run" for r in rows), "SIGINT: rods.csv rows or not-run")
+    check(os.path.exists(journal), "SIGINT: the journal is gone")
+    run(["scene", source, "--out", stopped, "--threads", "2", "--resume"], expect=0)
+    check(strip(os.path.join(full, "rods.csv")) == strip(os.path.join(stopped, "rods.csv")),
+          "rods.csv differs after SIGINT and --resume")
+    print("interrupted by SIGINT: %s" % said.strip().splitlines()[-1])
 
 
 def mode_mpi(tmp):
