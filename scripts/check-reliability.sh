@@ -7,11 +7,16 @@
 #      robustness test ran > 100x its -O3 time (not done in 18 min; perf: Eigen evaluators and
 #      __sanitizer_cov_trace_cmp on top);
 #   2. its ctest suite under the sanitizers, but the package tests (label `package`: they build a
-#      consumer project against the installed, here sanitized, library without the sanitizers);
+#      consumer project against the installed, here sanitized, library without the sanitizers) and
+#      the random-problem studies (Robustness.*, the multiple-shooting README comparison: hundreds
+#      of solves with ceres::Jet residuals each; even at -O2, where the instrumentation keeps Eigen's
+#      evaluators out of line, Robustness.* ran > 12 min of CPU each against 3 to 7 s at -O3);
+#      their stages are each run under the sanitizers by their own tests;
 #      the two tests that start 2 MPI ranks run last, with slow unwinding and OpenMPI's modules
 #      kept loaded, so that OpenMPI's own leaks carry frames lsan.supp can name;
 #   3. valgrind (memcheck) on `kirchhoff paper` from build/ (built here when missing);
-#   4. each fuzz target FUZZ_SECONDS (60) from the seed corpus of tests/fuzz/make_seeds.py.
+#   4. each fuzz target FUZZ_SECONDS (60) from the seed corpus of tests/fuzz/make_seeds.py and
+#      the findings of tests/fuzz/regressions/ (FUZZ_SECONDS=0: those replayed once, as CI does).
 # Fails on any test failure, sanitizer report, valgrind error or fuzzer crash or timeout (the input
 # is left in build-san/fuzz/artifacts/). Usage: scripts/check-reliability.sh (JOBS=2, FUZZ_SECONDS=60)
 set -euo pipefail
@@ -37,7 +42,8 @@ echo "-- built ($(elapsed))"
 
 echo "== 2. the test suite under ASan + UBSan"
 mpi_tests='^(BasinProgram\.TwoMpiRanksGiveTheMapOfOne|scene_mpi)$'
-ctest --test-dir build-san --output-on-failure -j"$jobs" -LE '^package$' -E "$mpi_tests"
+studies='^(Robustness\..*|MultipleShooting\.ReadmeComparisonWithCeresAloneOnTheBasinGrid)$'
+ctest --test-dir build-san --output-on-failure -j"$jobs" -LE '^package$' -E "$mpi_tests|$studies"
 # OpenMPI unloads its MCA components at MPI_Finalize and is built without frame pointers: its
 # leaks' stacks would be one frame of an unknown module, which no suppression can name.
 ASAN_OPTIONS="$ASAN_OPTIONS:fast_unwind_on_malloc=0" OMPI_MCA_mca_base_component_disable_dlclose=1 \
@@ -60,25 +66,36 @@ grep -E "ERROR SUMMARY|definitely lost" "$valgrind_out/memcheck.log" | sed 's/^=
 echo "-- valgrind clean: kirchhoff paper in $(( $(date +%s) - valgrind_started )) s under memcheck"
 rm -rf "$valgrind_out"
 
-echo "== 4. libFuzzer targets, ${fuzz_seconds} s each"
+# FUZZ_SECONDS=0 (what CI runs): no fuzzing, each target replays its seeds and its findings
+# (tests/fuzz/regressions/<target>) once under the sanitizers, which is deterministic. A timed
+# run explores new inputs and may find a new defect at any run (its first CI trial did, fixed).
+if [ "$fuzz_seconds" -gt 0 ]; then
+  budget=(-max_total_time="$fuzz_seconds"); what="in ${fuzz_seconds} s"
+else
+  budget=(-runs=0); what="(seeds and findings replayed once)"
+fi
+echo "== 4. libFuzzer targets: ${fuzz_seconds} s each (0: replay)"
 fuzz_dir=build-san/fuzz
 rm -rf "$fuzz_dir"
 python3 tests/fuzz/make_seeds.py . "$fuzz_dir/seeds"
 mkdir -p "$fuzz_dir/artifacts"
 summary=()
 for target in reader closed_form solve; do
-  mkdir -p "$fuzz_dir/corpus/$target"
+  mkdir -p "$fuzz_dir/corpus/$target" "$fuzz_dir/regressions/$target"
+  if [ -d "tests/fuzz/regressions/$target" ]; then
+    find "tests/fuzz/regressions/$target" -type f ! -name 'README*' -exec cp {} "$fuzz_dir/regressions/$target/" \;
+  fi
   log="$fuzz_dir/fuzz_$target.log"
   # -timeout: one input running 60 s (wall, on a loaded machine) is a hang (a finding); -rss_limit_mb: 4 GB a finding.
   if ! "build-san/tests/fuzz/fuzz_$target" "$fuzz_dir/corpus/$target" "$fuzz_dir/seeds/$target" \
-       -max_total_time="$fuzz_seconds" -timeout=60 -rss_limit_mb=4096 -print_final_stats=1 \
+       "$fuzz_dir/regressions/$target" "${budget[@]}" -timeout=60 -rss_limit_mb=4096 -print_final_stats=1 \
        -artifact_prefix="$fuzz_dir/artifacts/$target-" > "$log" 2>&1; then
     tail -n 80 "$log"
     echo "fuzz_$target: crash or timeout (input in $fuzz_dir/artifacts/)"
     exit 1
   fi
   executions=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log")
-  summary+=("fuzz_$target: $executions executions in ${fuzz_seconds} s, no crash")
+  summary+=("fuzz_$target: $executions executions $what, no crash")
 done
 printf '%s\n' "${summary[@]}"
 echo "== reliability checks passed in $(elapsed)"

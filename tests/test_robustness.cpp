@@ -171,7 +171,7 @@ TEST(Robustness, RandomProblemsOfAnotherSeedFromTheDefaultStart) {
 }
 
 // The README's 4000 problems: seeds 1 to 25 of the same generator, by the default pipeline and by
-// it without restarts. About a minute, so run by hand:
+// it without restarts. 3 min of CPU, so run by hand:
 //   build/tests/test_robustness --gtest_also_run_disabled_tests --gtest_filter='*FourThousand*'
 TEST(Robustness, DISABLED_FourThousandProblemsOfTwentyFiveSeeds) {
   const auto solved_over_seeds = [](const std::vector<Stage>& stages) {

@@ -716,7 +716,12 @@ RodState<T> ClosedFormRod<T>::angles_and_frame(const T& s, const Phase& ph) cons
 
 template <class T>
 RodState<T> ClosedFormRod<T>::state(const T& s) const {
-  RodState<T> st = unchecked_state(s);
+  RodState<T> st;
+  try {
+    st = unchecked_state(s);
+  } catch (const std::domain_error& error) {  // e.g. Carlson's loop on two arguments that underflowed to 0
+    throw InvalidInput("s", std::string("the closed form cannot be evaluated at this s: ") + error.what());
+  }
   bool finite = is_finite(st.z) && is_finite(st.alpha) && is_finite(st.beta) && is_finite(st.gamma) &&
                 is_finite(st.one_minus_z) && is_finite(st.one_plus_z);
   for (const Vec3<T>* v : {&st.kappa, &st.d1, &st.d2, &st.d3, &st.M, &st.R})
