@@ -119,6 +119,31 @@ double derivative_ulps(double d, double ref) {
   return std::abs(d - ref) / std::max(std::abs(ref), 1.0) / std::numeric_limits<double>::epsilon();
 }
 
+// sn, cn, dn at and near u = 0 (a rod starting at a turning point has u0 = 0 or |u0| tiny): the
+// values sn = u, cn = dn = 1 to rounding, and the Jet derivatives sn' = cn dn = 1, cn' = -sn dn,
+// dn' = -m sn cn. They were agm instead of 1 at u = 0 (Bulirsch's recursion returned
+// sin(agm u)), and NaN below |u| ~ 1e-154 (its cot overflowed).
+TEST(EllipticJet, AtAndNearZero) {
+  for (double m : {0.0, 0.3, 0.9, 1 - 1e-12}) {
+    const EllipticModulus<Jet2> mod(Jet2(m), Jet2(1 - m));
+    for (double u : {0.0, 1e-300, -1e-200, 1e-160, 1e-100, 1e-9, -1e-8}) {
+      const JacobiValues<Jet2> j = mod.sncndn(Jet2(u, 0));
+      EXPECT_EQ(j.sn.a, u) << "m = " << m << ", u = " << u;
+      EXPECT_NEAR(j.cn.a, 1.0, 1e-16) << "m = " << m << ", u = " << u;
+      EXPECT_NEAR(j.dn.a, 1.0, 1e-16) << "m = " << m << ", u = " << u;
+      EXPECT_NEAR(j.sn.v[0], 1.0, 1e-15) << "m = " << m << ", u = " << u;
+      EXPECT_NEAR(j.cn.v[0], -u, 1e-15 * std::abs(u)) << "m = " << m << ", u = " << u;
+      EXPECT_NEAR(j.dn.v[0], -m * u, 1e-15 * std::abs(u)) << "m = " << m << ", u = " << u;
+    }
+  }
+  // Just above the switch u^2 = eps the recursion and the series agree to rounding.
+  const EllipticModulus<double> mod(0.5, 0.5);
+  for (double u : {1.4e-8, 1.5e-8, 1.6e-8}) {
+    EXPECT_NEAR(mod.sncndn(u).sn, u - 1.5 * u * u * u / 6, 1e-16 * u) << u;
+    EXPECT_NEAR(mod.sncndn(u).cn, 1 - u * u / 2, 2.3e-16) << u;
+  }
+}
+
 TEST(EllipticJet, DerivativesMatchOracle) {
   CaseGen<double> gen(21);
   // Bound in ulps of max(|f'|, 1) times (1 + |x|): the derivative part inherits the same

@@ -156,7 +156,7 @@ TEST(MultipleShooting, ReadmeComparisonWithCeresAloneOnTheBasinGrid) {
     const char* file;
     int ceres, multiple_shooting;
   };
-  const Row rows[] = {{"paper_L10.json", 210, 210}, {"paper_L20.json", 1, 1}, {"paper_L30.json", 5, 3}};
+  const Row rows[] = {{"paper_L10.json", 225, 225}, {"paper_L20.json", 1, 1}, {"paper_L30.json", 6, 4}};
   for (const Row& row : rows) {
     const ProblemSpec spec = io::read_problem_file(std::string(KIRCHHOFF_EXAMPLES) + "/" + row.file);
     ensembles::BasinOptions options;

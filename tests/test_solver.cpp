@@ -94,6 +94,23 @@ TEST(PaperExample, TwoDistinctRootsAtL10) {
   }
 }
 
+/// A start with P = beta'(0) = 0 starts the rod at a turning point: ceres alone used to stall
+/// there (the Jacobian in P was NaN or 0: the P = 0 row of the README's basin grid, 15 of 225
+/// starts at L = 10, `stalled` after 1 to 90 evaluations with P still 0). Every start of that row
+/// converges now, each to one of the three roots of the L = 10 map, re-checked by shooting.
+TEST(PaperExample, CeresMovesOffAStartAtATurningPoint) {
+  for (int i = 0; i < 15; ++i) {
+    const double M3 = -2 + 4.0 * i / 14;
+    const SolveSummary<double> s = solve<double>(paper_problem(10, M3, 0), options({Stage::Ceres}, 1e-12));
+    EXPECT_EQ(s.status, SolveStatus::Converged) << "start M3 = " << M3 << ": " << s.BriefReport();
+    EXPECT_NE(s.unknowns[1], 0.0) << "start M3 = " << M3;
+    const BoundaryProblem<double> problem(paper_problem(10, s.unknowns[0], s.unknowns[1]));
+    double squares = 0;
+    for (double r : shooting_residual(problem, s.unknowns)) squares += r * r;
+    EXPECT_LT(std::sqrt(squares), 1e-9) << "start M3 = " << M3;
+  }
+}
+
 /// The generic Nelder-Mead (the final simplex at another precision) reaches the tolerance.
 TEST(Pipeline, SimplexAloneAtLongDouble) {
   const SolveSummary<long double> s = solve<long double>(paper_problem(20, -0.26, 0.375), options({Stage::Simplex}, 1e-10));

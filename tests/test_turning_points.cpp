@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include <ceres/jet.h>
+
 #include "kirchhoff/binary128.hpp"
 #include "kirchhoff/closed_form.hpp"
 #include "kirchhoff/decimal.hpp"
@@ -302,6 +304,114 @@ void expect_pinned_problems_solve(int bits, int problems, const std::string& tol
       EXPECT_LE(abs(s.unknowns[k] - Mpfr(c.truth[k].c_str())), Mpfr(tolerance.c_str()) * 1000000)
           << bits << " bits, problem " << i << ", unknown " << k << ": " << s.BriefReport() << ", rank "
           << s.jacobian_rank;
+  }
+}
+
+// P = beta'(0) = 0 puts a turning point at s = 0 (z0 = z1 or z2). The state is analytic in P
+// there, but the phase's sqrt(sin^2 phi0) and RF's x-derivative at cos^2 phi0 = 0 are not: the
+// ceres::Jet derivative in P was NaN (z0 at z1) or 0 (z0 at z2), and ceres stalled on every start
+// with P = 0 (the P = 0 row of the basin grids). The derivative of the state at s in P is checked
+// against central differences (h = 1e-6) of an independent state: the Taylor integration at 128
+// bits from the closed form's state at s = 0 for P = +-h. Tolerance 1e-7 (quantities of order 1;
+// the difference's own error is ~ h^2 = 1e-12), and continuity: the Jet at P = +-1e-9 within 1e-6.
+TEST(TurningPoints, DerivativeInPThroughAStartAtATurningPoint) {
+  using Jet = ceres::Jet<double, 1>;
+  struct Set {
+    double b, F, Mz, M3, z0;
+  };
+  const std::vector<Set> sets{{1.0, 1.0, 0.3, 0.2, 0.5},     {1.0, 0.01, 0.3, 0.2, -0.5},
+                              {0.8, 2.0, -0.5, 0.7, 0.1},    {1.3, 0.2, 0.9, -0.4, -0.8},
+                              {1.0, 0.5, 0.05, 0.02, 0.95},  {0.7, 3.0, 1.1, 0.6, -0.3}};
+  int at_z1 = 0, at_z2 = 0;
+  const double h = 1e-6;
+  for (const Set& set : sets) {
+    // Which root z0 is at P = 0: z1 when Q'(0) = c1 > 0 (the constructor's near_is_lower).
+    const double sin2 = (1 - set.z0) * (1 + set.z0), q0 = set.Mz - set.M3 * set.z0;
+    const double E0 = q0 * q0 / (2 * sin2);
+    ((-4 * E0 * set.z0 - 2 * set.F * sin2 + 2 * q0 * set.M3 > 0) ? at_z1 : at_z2)++;
+    const auto parameters = [&](auto P) {
+      using S = decltype(P);
+      return RodParameters<S>{S(set.b), S(set.F), S(set.Mz), S(set.M3), P, S(set.z0), S(0.3), S(0.4)};
+    };
+    const std::vector<double> arc{0.5, 2.0, 5.0};
+    // The reference: d(state)/dP by central differences of the 128-bit Taylor integration.
+    std::vector<RodIvpState<double>> reference(arc.size());
+    {
+      MpfrPrecisionGuard guard(128);
+      std::vector<Mpfr> s_high;
+      for (double s : arc) s_high.push_back(Mpfr(s));
+      std::vector<std::vector<RodIvpState<Mpfr>>> sides;
+      for (double P : {h, -h}) {
+        const RodState<Mpfr> s0 = ClosedFormRod<Mpfr>(parameters(Mpfr(P))).state(Mpfr(0));
+        TaylorIvp<Mpfr> ivp(Vec3<Mpfr>(Mpfr(0), Mpfr(0), Mpfr(set.F)), Mpfr(set.b));
+        sides.push_back(ivp.integrate(RodIvpState<Mpfr>{Vec3<Mpfr>::Zero(), s0.d1, s0.d2, s0.d3, s0.M}, s_high));
+      }
+      for (std::size_t i = 0; i < arc.size(); ++i) {
+        const auto diff = [&](const Vec3<Mpfr>& plus, const Vec3<Mpfr>& minus) {
+          return Vec3<double>(to_double(Mpfr((plus[0] - minus[0]) / (2 * h))),
+                              to_double(Mpfr((plus[1] - minus[1]) / (2 * h))),
+                              to_double(Mpfr((plus[2] - minus[2]) / (2 * h))));
+        };
+        const RodIvpState<Mpfr>&a = sides[0][i], &c = sides[1][i];
+        reference[i] = {diff(a.R, c.R), diff(a.d1, c.d1), diff(a.d2, c.d2), diff(a.d3, c.d3), diff(a.M, c.M)};
+      }
+    }
+    const auto derivatives = [&](double P) {
+      const ClosedFormRod<Jet> rod(parameters(Jet(P, 0)));
+      std::vector<RodIvpState<double>> out;
+      for (double s : arc) {
+        const RodState<Jet> st = rod.state(Jet(s));
+        const auto d = [](const Vec3<Jet>& v) { return Vec3<double>(v[0].v[0], v[1].v[0], v[2].v[0]); };
+        out.push_back({d(st.R), d(st.d1), d(st.d2), d(st.d3), d(st.M)});
+      }
+      return out;
+    };
+    const std::vector<RodIvpState<double>> at_zero = derivatives(0.0);
+    const std::vector<std::vector<RodIvpState<double>>> nearby{derivatives(1e-9), derivatives(-1e-9)};
+    for (std::size_t i = 0; i < arc.size(); ++i) {
+      const auto expect_near = [&](const RodIvpState<double>& got, const RodIvpState<double>& want, double tol,
+                                   const char* what) {
+        const Vec3<double> g[5] = {got.R, got.d1, got.d2, got.d3, got.M}, w[5] = {want.R, want.d1, want.d2, want.d3, want.M};
+        for (int v = 0; v < 5; ++v)
+          for (int c = 0; c < 3; ++c)
+            EXPECT_NEAR(g[v][c], w[v][c], tol) << what << ": set F=" << set.F << " Mz=" << set.Mz << " M3=" << set.M3
+                                               << " z0=" << set.z0 << ", s = " << arc[i] << ", vector " << v
+                                               << " (R d1 d2 d3 M), component " << c;
+      };
+      expect_near(at_zero[i], reference[i], 1e-7, "Jet d/dP at P = 0 against the Taylor reference");
+      for (const auto& near : nearby) expect_near(near[i], at_zero[i], 1e-6, "Jet d/dP at P = +-1e-9 against P = 0");
+    }
+  }
+  EXPECT_GE(at_z1, 2);
+  EXPECT_GE(at_z2, 2);
+}
+
+// |P| of 1e-160 to 1e-300 puts u0 below the square root of the smallest double: the same rod as
+// at P = 0 (to 1e-14 in double, 1e-70 at 256 bits), not a refusal (it was InvalidInput
+// "integrals": sn at |u| < ~1e-154 was NaN).
+TEST(TurningPoints, AStartWithinATinyPOfATurningPoint) {
+  const auto parameters = [](double P, double z0) { return RodParameters<double>{1.0, 0.01, 0.3, 0.2, P, z0, 0.3, 0.4}; };
+  for (double z0 : {-0.5, 0.5}) {
+    const ClosedFormRod<double> at_zero(parameters(0.0, z0));
+    for (double P : {1e-160, -1e-200, 1e-300}) {
+      const ClosedFormRod<double> rod(parameters(P, z0));
+      for (double s : {0.0, 0.5, 5.0}) {
+        const RodState<double> a = rod.state(s), b = at_zero.state(s);
+        for (int i = 0; i < 3; ++i) {
+          EXPECT_NEAR(a.d1[i], b.d1[i], 1e-14) << "P = " << P << ", z0 = " << z0 << ", s = " << s;
+          EXPECT_NEAR(a.d3[i], b.d3[i], 1e-14) << "P = " << P << ", z0 = " << z0 << ", s = " << s;
+          EXPECT_NEAR(a.R[i], b.R[i], 1e-14) << "P = " << P << ", z0 = " << z0 << ", s = " << s;
+        }
+      }
+    }
+  }
+  MpfrPrecisionGuard guard(256);
+  const auto mp = [](const RodParameters<double>& p) { return convert_parameters<Mpfr>(p); };
+  const ClosedFormRod<Mpfr> at_zero(mp(parameters(0.0, -0.5))), rod(mp(parameters(1e-300, -0.5)));
+  const RodState<Mpfr> a = rod.state(Mpfr(5)), b = at_zero.state(Mpfr(5));
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_LT(to_double(Mpfr(abs(a.d1[i] - b.d1[i]))), 1e-70);
+    EXPECT_LT(to_double(Mpfr(abs(a.R[i] - b.R[i]))), 1e-70);
   }
 }
 

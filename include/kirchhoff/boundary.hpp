@@ -429,13 +429,14 @@ std::vector<RodIvpState<S>> states_from_left_end(const RodIvpState<S>& left, con
   using std::sqrt;
   // Integrated in the weak-force regime, and where the force lies within 1e-3 rad of d3: there
   // the closed form's axis Y = Z x d3 / |Z x d3| (place_from_loads) would lose 3 digits, and
-  // along d3 (the straight rod under axial load) it is undefined. The norms only decide the
-  // regime (their derivatives at 0 are not used).
-  const S F = sqrt(force.squaredNorm()), across = sqrt(force.cross(left.d3).squaredNorm());
-  if (weak_force_regime(F, S(sqrt(left.M.squaredNorm())), length) || across * 1000 <= F) {
+  // along d3 (the straight rod under axial load) it is undefined. The norms, taken without
+  // underflow, only decide the regime and the step estimate (their derivatives at 0 are not used).
+  const S F = norm_without_underflow(force), across = norm_without_underflow(Vec3<S>(force.cross(left.d3)));
+  const S moment_norm = norm_without_underflow(left.M);
+  if (weak_force_regime(F, moment_norm, length) || across * 1000 <= F) {
     // At most kWeakForceSteps steps (expected_taylor_steps): an iterate coiled further is refused
     // (not evaluable) before the integration starts, instead of costing seconds per evaluation.
-    const double steps = expected_taylor_steps(force, left.M, twist_ratio, length);
+    const double steps = expected_taylor_steps_from_norms(F, moment_norm, twist_ratio, length);
     if (!(steps <= static_cast<double>(kWeakForceSteps)))
       throw std::runtime_error("the rod's Taylor integration would take about " + std::to_string(steps) +
                                " steps, more than " + std::to_string(kWeakForceSteps));

@@ -218,12 +218,17 @@ T norm_without_underflow(const Vec3<T>& v) {
 /// starts (a wild iterate of a solve, a coiled rod): bounded time per state. The norms do not
 /// underflow (a force of 2e-308 over s = 8e165 turns 1e12 rad). NaN where an input is.
 template <class T>
-double expected_taylor_steps(const Vec3<T>& force, const Vec3<T>& moment, const T& twist_ratio, const T& s) {
+double expected_taylor_steps_from_norms(const T& force_norm, const T& moment_norm, const T& twist_ratio, const T& s) {
   using std::abs;
   using std::min;
   using std::sqrt;
-  const T F = norm_without_underflow(force), M = norm_without_underflow(moment);
-  return 5 * to_double(T(abs(s) * (M / min<T>(twist_ratio, T(1)) + sqrt(F))));
+  return 5 * to_double(T(abs(s) * (moment_norm / min<T>(twist_ratio, T(1)) + sqrt(force_norm))));
+}
+/// The same from the vectors, their norms taken without underflow.
+template <class T>
+double expected_taylor_steps(const Vec3<T>& force, const Vec3<T>& moment, const T& twist_ratio, const T& s) {
+  return expected_taylor_steps_from_norms(norm_without_underflow(force), norm_without_underflow(moment),
+                                          twist_ratio, s);
 }
 
 namespace detail {
@@ -244,7 +249,7 @@ T bracketed_cubic_root(const std::array<T, 4>& c, T lo, T hi, bool rising) {
   const int max_iterations = 64 + 2 * ScalarTraits<T>::bits();
   for (int it = 0; it < max_iterations; ++it) {
     const T f = q(w);
-    if (f == 0) return w;
+    if (f == 0) break;  // the last step below still carries the Jet derivatives
     if ((f < 0) == rising) lo = w; else hi = w;
     const T d = dq(w);
     T next = (d != 0) ? T(w - f / d) : T((lo + hi) / 2);
@@ -503,8 +508,27 @@ void ClosedFormRod<T>::initialise() {
     u0_ = T(0);
   } else if (r.z2_minus_z1 > 0) {
     const T sin2 = -w1 / r.z2_minus_z1, cos2 = w2 / r.z2_minus_z1;
-    const T F_phi0 = sqrt(sin2) * detail::carlson_rf<T>(cos2, r.m1 + r.m * cos2, T(1));
-    u0_ = (P > 0) ? T(-F_phi0) : F_phi0;
+    // u0 is analytic in P through P = 0 (z0 a turning point), but sqrt(sin2) (z0 at z1) and
+    // RF's x-derivative at cos2 = 0 (z0 at z2) are not, and ceres::Jet derivatives there were NaN
+    // or 0 (ceres stuck at P = 0). Where the root next to z0 is still w_near: Q(w_near) = 0 gives
+    // |w_near| = P^2 sin^2(beta0) / |D|, D = c1 + c2 w_near + c3 w_near^2, so the root offset's
+    // square root is |P| times a smooth factor; at z2, u0 = -sign(P) (K - F(psi)) by
+    // sn(K - u) = cd(u), with F(psi) = sqrt(cos2) RF(m1 sin2, m1, m1 + m cos2). Same values.
+    const T D = c[1] + (c[2] + c[3] * w_near) * w_near;
+    const bool z0_at_z1 = near_is_lower && D > 0;
+    const bool z0_at_z2 = !near_is_lower && D < 0 && w2 == w_near && modulus_.periodic();
+    if (sin2_beta0 > 0 && (z0_at_z1 || z0_at_z2)) {
+      using std::abs;
+      const T root_per_P = sqrt(sin2_beta0 / abs(D * r.z2_minus_z1));  // sqrt(|w_near| / (z2 - z1)) / |P|
+      if (z0_at_z1)
+        u0_ = -P * root_per_P * detail::carlson_rf<T>(cos2, r.m1 + r.m * cos2, T(1));
+      else
+        u0_ = ((P > 0) ? T(-modulus_.K()) : modulus_.K()) +
+              P * root_per_P * detail::carlson_rf<T>(r.m1 * sin2, r.m1, r.m1 + r.m * cos2);
+    } else {
+      const T F_phi0 = sqrt(sin2) * detail::carlson_rf<T>(cos2, r.m1 + r.m * cos2, T(1));
+      u0_ = (P > 0) ? T(-F_phi0) : F_phi0;
+    }
   } else {
     u0_ = T(0);
   }
@@ -612,6 +636,19 @@ typename ClosedFormRod<T>::Phase ClosedFormRod<T>::phase(const T& u) const {
     out.pi2 = 2 * periods * cpl_pi2_ + pi2_c1_ * pi_N + pi2_c2_ * red.r + turn;
   } else {
     out.pi2 = T(0);
+  }
+  if constexpr (IsJet<T>::value) {
+    // At r = +-K exactly (cn = 0: a rod starting at the turning point z2, P = 0), RJ(cn^2, ...)
+    // has an infinite x-derivative times d(cn^2) = 0, and the Carlson loop holds an argument that
+    // is exactly 0 constant: each J = int_0^r sn^2 / (1 - n sn^2) du = sn^3 RJ(.., 1 - n sn^2) / 3
+    // misses (dr -+ dK) / (1 - n), its integrand at sn^2 = 1 times the Jet of r -+ K (value 0).
+    if (cn.a == 0 && modulus_.periodic()) {
+      T offset = red.r - ((red.r > 0) ? modulus_.K() : T(-modulus_.K()));
+      offset.a = 0;
+      if (with_position_) out.D += offset;
+      if (need1) out.pix1 += offset / one_minus_n1_;
+      if (with_N) out.pi2 += pi2_c1_ * N_ * offset / one_minus_N_;
+    }
   }
   return out;
 }

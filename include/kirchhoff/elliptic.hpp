@@ -255,8 +255,15 @@ class EllipticModulus {
     auto [sn, cn] = detail::fast_sincos(T(u * agm_));
     if (sin_v) *sin_v = sn;
     if (cos_v) *cos_v = cn;
+    // u^2 < eps: sn = u, cn = 1 - u^2/2, dn = 1 - m u^2/2 to rounding (the first terms left out
+    // are (1 + m) u^3 / 6, relative u^2 / 6, and O(u^4)). The recursion below divides by
+    // sin(agm u): at u = 0 it would give a Jet derivative of sn of agm instead of 1, and for
+    // |u| < ~1e-154 in double its cot overflows (NaN) (a rod starting at a turning point, P = 0).
+    if (u * u < ScalarTraits<T>::epsilon()) {
+      const T half_u2 = u * u / 2;
+      return {u, T(1 - half_u2), T(1 - m_ * half_u2)};
+    }
     T dn(1);
-    if (sn == 0) return {sn, cn, dn};
     T a = cn / sn;
     T c = agm_ * a;
     for (std::size_t i = agm_a_.size(); i-- > 0;) {
@@ -269,6 +276,13 @@ class EllipticModulus {
     const T s = 1 / sqrt(c * c + 1);
     sn = (sn >= 0) ? s : T(-s);
     cn = c * sn;
+    // cn >= 0 on |u| <= K; at u = +-K rounding can leave it at -eps, a sign that ceres::Jet
+    // derivatives carry into sqrt(cn^2) (ClosedFormRod::phase's Carlson arguments): 0 instead, a
+    // Jet keeping its derivative (phase() then adds the derivative a zero argument drops).
+    if (cn < 0) {
+      if constexpr (IsJet<T>::value) cn.a = 0;
+      else cn = T(0);
+    }
     return {sn, cn, dn};
   }
 

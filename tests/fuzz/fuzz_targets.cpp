@@ -187,6 +187,10 @@ SolveOptions short_solve_options(ByteSource& in) {
     if (stages & (1u << bit++)) options.stages.push_back(stage);
   if (options.stages.empty()) options.stages = {Stage::Simplex, Stage::Ceres};
   options.max_evaluations = 1 + in.byte() % 16;
+  // The restarts stage has a budget of its own (50000 by default): held to the same 16, or one
+  // input of slow evaluations (Jet Taylor integrations near kWeakForceSteps, ~0.07 s each at -O3)
+  // would run 24 starts x 2 stages x 16 evaluations (solve/restarts-budget-slow).
+  options.restarts.max_evaluations = options.max_evaluations;
   options.continuation.max_steps = 1 + in.byte() % 8;
   if (stages & 0x80) options.tolerance = std::ldexp(1.0, -(in.byte() % 64));
   return options;
