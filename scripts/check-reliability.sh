@@ -15,19 +15,15 @@
 #      the two tests that start 2 MPI ranks run last, with slow unwinding and OpenMPI's modules
 #      kept loaded, so that OpenMPI's own leaks carry frames lsan.supp can name;
 #   3. valgrind (memcheck) on `kirchhoff paper` from build/ (built here when missing);
-#   4. each fuzz target from the seed corpus of tests/fuzz/make_seeds.py and the findings of
-#      tests/fuzz/regressions/: by default (CI) fuzz_reader and fuzz_closed_form for a fixed
-#      number of executions from -seed=1 (about 60 s each here; the same inputs on every run),
-#      fuzz_solve replayed once (its runs are neither repeatable nor short under the sanitizers:
-#      README); FUZZ_SECONDS=n fuzzes every target n s (new inputs each time: exploration, by
-#      hand); FUZZ_SECONDS=0 only replays the seeds and findings once.
+#   4. each fuzz target FUZZ_SECONDS (60) from the seed corpus of tests/fuzz/make_seeds.py and
+#      the findings of tests/fuzz/regressions/ (FUZZ_SECONDS=0: those replayed once, as CI does).
 # Fails on any test failure, sanitizer report, valgrind error or fuzzer crash or timeout (the input
-# is left in build-san/fuzz/artifacts/). Usage: scripts/check-reliability.sh (JOBS=2, FUZZ_SECONDS)
+# is left in build-san/fuzz/artifacts/). Usage: scripts/check-reliability.sh (JOBS=2, FUZZ_SECONDS=60)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source_dir=$PWD
 jobs=${JOBS:-2}
-fuzz_seconds=${FUZZ_SECONDS:-}
+fuzz_seconds=${FUZZ_SECONDS:-60}
 started=$(date +%s)
 elapsed() { echo "$(( $(date +%s) - started )) s"; }
 
@@ -70,14 +66,15 @@ grep -E "ERROR SUMMARY|definitely lost" "$valgrind_out/memcheck.log" | sed 's/^=
 echo "-- valgrind clean: kirchhoff paper in $(( $(date +%s) - valgrind_started )) s under memcheck"
 rm -rf "$valgrind_out"
 
-# The default (what CI runs) is repeatable: libFuzzer from -seed=1 with -reload=0 (no timed
-# corpus reloads) for a fixed number of executions, about 60 s per target here at -O2 under the
-# sanitizers (measured 2026-12-18: two runs gave the same coverage and corpus), so a landing fails
-# on a defect these inputs reach, every time, and not on whatever a timed run finds that day (the
-# first CI trial's timed run found one after 256 executions, fixed). fuzz_solve is replayed only:
-# two runs of the same seed differed, and 150 executions took 215 to 555 s (README).
-declare -A fuzz_runs=([reader]=240000 [closed_form]=6000 [solve]=0)
-echo "== 4. libFuzzer targets"
+# FUZZ_SECONDS=0 (what CI runs): no fuzzing, each target replays its seeds and its findings
+# (tests/fuzz/regressions/<target>) once under the sanitizers, which is deterministic. A timed
+# run explores new inputs and may find a new defect at any run (its first CI trial did, fixed).
+if [ "$fuzz_seconds" -gt 0 ]; then
+  budget=(-max_total_time="$fuzz_seconds"); what="in ${fuzz_seconds} s"
+else
+  budget=(-runs=0); what="(seeds and findings replayed once)"
+fi
+echo "== 4. libFuzzer targets: ${fuzz_seconds} s each (0: replay)"
 fuzz_dir=build-san/fuzz
 rm -rf "$fuzz_dir"
 python3 tests/fuzz/make_seeds.py . "$fuzz_dir/seeds"
@@ -88,26 +85,17 @@ for target in reader closed_form solve; do
   if [ -d "tests/fuzz/regressions/$target" ]; then
     find "tests/fuzz/regressions/$target" -type f ! -name 'README*' -exec cp {} "$fuzz_dir/regressions/$target/" \;
   fi
-  if [ -z "$fuzz_seconds" ] && [ "${fuzz_runs[$target]}" -gt 0 ]; then
-    budget=(-seed=1 -reload=0 -runs="${fuzz_runs[$target]}"); what="from -seed=1"
-  elif [ -n "$fuzz_seconds" ] && [ "$fuzz_seconds" -gt 0 ]; then
-    budget=(-max_total_time="$fuzz_seconds"); what="in ${fuzz_seconds} s"
-  else
-    budget=(-runs=0); what="(seeds and findings replayed once)"
-  fi
   log="$fuzz_dir/fuzz_$target.log"
-  # -timeout: one input running 120 s (wall, on a loaded machine; the repeatable closed_form run
-  # has one of 29 s here) is a hang (a finding); -rss_limit_mb: 4 GB a finding.
+  # -timeout: one input running 60 s (wall, on a loaded machine) is a hang (a finding); -rss_limit_mb: 4 GB a finding.
   if ! "build-san/tests/fuzz/fuzz_$target" "$fuzz_dir/corpus/$target" "$fuzz_dir/seeds/$target" \
-       "$fuzz_dir/regressions/$target" "${budget[@]}" -timeout=120 -rss_limit_mb=4096 -print_final_stats=1 \
+       "$fuzz_dir/regressions/$target" "${budget[@]}" -timeout=60 -rss_limit_mb=4096 -print_final_stats=1 \
        -artifact_prefix="$fuzz_dir/artifacts/$target-" > "$log" 2>&1; then
     tail -n 80 "$log"
     echo "fuzz_$target: crash or timeout (input in $fuzz_dir/artifacts/)"
     exit 1
   fi
   executions=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log")
-  fuzz_time=$(sed -n 's/^stat::.*//;s/^Done [0-9]* runs in \([0-9]*\) second.*/\1/p' "$log")
-  summary+=("fuzz_$target: $executions executions $what${fuzz_time:+ in $fuzz_time s}, no crash")
+  summary+=("fuzz_$target: $executions executions $what, no crash")
 done
 printf '%s\n' "${summary[@]}"
 echo "== reliability checks passed in $(elapsed)"

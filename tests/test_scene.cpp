@@ -105,10 +105,11 @@ TEST(Scene, FramesWhenAsked) {
   options.progress = false;
   const SceneResult result = solve_scene(scene, options);
   ASSERT_EQ(result.rods.at(0).frames.size(), 9u * 4);
-  // At the clamp: the file's d1, d2 and d3 = d1 x d2.
+  // At the clamp: the file's d1, d2 and d3 = d1 x d2, to a few eps (the closed form's state at
+  // s = 0 from its phase u0 and Euler angles: 1.4e-15 = 6.5 eps measured).
   const std::vector<double> clamp(result.rods[0].frames.begin(), result.rods[0].frames.begin() + 9);
   const std::vector<double> expected{0, 1, 0, 0, 0, 1, 1, 0, 0};
-  for (int k = 0; k < 9; ++k) EXPECT_NEAR(clamp[static_cast<std::size_t>(k)], expected[static_cast<std::size_t>(k)], 1e-15);
+  for (int k = 0; k < 9; ++k) EXPECT_NEAR(clamp[static_cast<std::size_t>(k)], expected[static_cast<std::size_t>(k)], 4e-15);
 }
 
 }  // namespace

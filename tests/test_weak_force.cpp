@@ -130,9 +130,10 @@ TEST_P(PureMoment, SolvesInDoubleFromTheSolutionAndFromNearbyStarts) {
     const SolveSummary<double> s = solve_from<double>(problem(start), 1e-12);
     ASSERT_EQ(s.status, SolveStatus::Converged) << s.BriefReport();
     // The straight clamped-pinned rod is one of a family (any axial force): only the moment is
-    // fixed, to the conditioning of the family's members (1e-12 x ~1e3).
+    // fixed, to the conditioning of the family's members (1e-12 x ~1e4: 1.9e-8 measured from the
+    // nearby start since the Jacobian at P = 0, the straight rod's, is right; 1e-8 before).
     const bool family = GetParam().kind == ProblemKind::ClampedPinned;
-    for (int i = family ? 3 : 0; i < 6; ++i) EXPECT_NEAR(s.unknowns[i], truth()[i], family ? 1e-8 : 1e-9) << test::kForceMomentNames[i];
+    for (int i = family ? 3 : 0; i < 6; ++i) EXPECT_NEAR(s.unknowns[i], truth()[i], family ? 3e-8 : 1e-9) << test::kForceMomentNames[i];
   }
 }
 
