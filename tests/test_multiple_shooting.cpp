@@ -224,8 +224,8 @@ TEST(MultipleShootingProbe, DISABLED_LongRods) {
 }
 
 #ifdef KIRCHHOFF_EXAMPLES
-// The basin grid with 2, 4, 8 segments (L = 10: 210, 210, 179 converged before the P = 0 fix of
-// 2026-12-18, when k = 2 gave 210 too, now 225; L = 20: 1, 1, 1).
+// The basin grid with 2, 4, 8 segments (2026-12-18: L = 10: 225, 225, 194 converged; L = 20: 1, 1,
+// 1; L = 30: 4, 4, 4. Before the P = 0 fix L = 10 gave 210, 210, 179).
 TEST(MultipleShootingProbe, DISABLED_SegmentsOnTheBasinGrid) {
   for (const char* file : {"paper_L10.json", "paper_L20.json", "paper_L30.json"}) {
     const ProblemSpec spec = io::read_problem_file(std::string(KIRCHHOFF_EXAMPLES) + "/" + file);
