@@ -187,7 +187,7 @@ TEST(Robustness, DISABLED_FourThousandProblemsOfTwentyFiveSeeds) {
   const int without = solved_over_seeds({Stage::Simplex, Stage::Ceres, Stage::Continuation});
   std::printf("4000 problems: default %d, without restarts %d\n", with_restarts, without);
   EXPECT_EQ(with_restarts, 3997);
-  EXPECT_EQ(without, 3856);
+  EXPECT_EQ(without, 3851);  // 3856 before the P = 0 Jacobian fix of 2026-12-18
 }
 
 // The restarts stage: deterministic (the same starts, the same answer), a no-op at a root, and
