@@ -426,7 +426,6 @@ std::vector<RodIvpState<S>> placed_states(const PlacedRod<S>& placed, const std:
 template <class S>
 std::vector<RodIvpState<S>> states_from_left_end(const RodIvpState<S>& left, const Vec3<S>& force,
                                                  const S& twist_ratio, const S& length, const std::vector<S>& s) {
-  using std::sqrt;
   // Integrated in the weak-force regime, and where the force lies within 1e-3 rad of d3: there
   // the closed form's axis Y = Z x d3 / |Z x d3| (place_from_loads) would lose 3 digits, and
   // along d3 (the straight rod under axial load) it is undefined. The norms, taken without
