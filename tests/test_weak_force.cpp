@@ -8,14 +8,19 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <ostream>
 #include <string>
 #include <vector>
 
 #include <ceres/jet.h>
 
+#include "kirchhoff/binary128.hpp"
 #include "kirchhoff/boundary.hpp"
+#include "kirchhoff/closed_form.hpp"
+#include "kirchhoff/ivp.hpp"
 #include "kirchhoff/solver.hpp"
 #include "support/problems.hpp"
 
@@ -180,13 +185,73 @@ TEST(WeakForce, AnIterateCoiledTooFarIsRefused) {
 // finding above (L = 8.5e165, force 2.25e-308) computed |force| = 0 and integrated 50000 steps.
 TEST(WeakForce, StepEstimateDoesNotUnderflow) {
   const double length = 8.4694469245765283e165, force = 2.2508144829637178e-308, moment = 1.7957041373733899e-307;
-  const double expected = 5 * length * (moment + std::sqrt(force));
+  const double expected = length * (5 * (moment + std::sqrt(force)) + 0.5);
   EXPECT_NEAR(expected_taylor_steps(Vec3<double>(0, force, 0), Vec3<double>(0, 0, moment), 1.0, length), expected,
               1e-14 * expected);
   EXPECT_NEAR(norm_without_underflow(Vec3<double>(3e-300, 4e-300, 0)), 5e-300, 1e-314);
   EXPECT_EQ(norm_without_underflow(Vec3<double>(0, 0, 0)), 0.0);
   // The twist: b = 1e-3 multiplies the moment's share by 1000.
-  EXPECT_NEAR(expected_taylor_steps(Vec3<double>(0, 0, 0), Vec3<double>(0, 0, 2), 1e-3, -3.0), 5 * 3 * 2000, 1e-9);
+  EXPECT_NEAR(expected_taylor_steps(Vec3<double>(0, 0, 0), Vec3<double>(0, 0, 2), 1e-3, -3.0), 3 * (5 * 2000 + 0.5),
+              1e-9);
+}
+
+/// The estimate bounds the steps TaylorIvp takes, down to the straight rod: a step is at most 2
+/// long (the rounding bound on R's first coefficient d3), which the estimate of 5 steps a radian
+/// turned alone missed (0 steps expected for a straight rod that took L / 2: the input of
+/// tests/fuzz/regressions/solve/restarts-budget-slow ran every Jacobian to the 50000-step cap).
+TEST(WeakForce, StepEstimateBoundsTheStepsTaken) {
+  struct Case {
+    double moment, force, twist_ratio, length;
+  };
+  for (const Case& c : {Case{0, 0, 1, 1000}, Case{0, 1e-6, 1, 1000}, Case{1e-3, 0, 1, 1000}, Case{0.1, 1e-6, 1, 1000},
+                        Case{1, 0, 1e3, 1000}, Case{1, 1e-6, 0.3, 100}, Case{0, 0, 1, 1e5}}) {
+    const Vec3<double> force(0, 0, c.force), moment = c.moment * Vec3<double>(0.6, 0.3, 0.5) / std::sqrt(0.7);
+    const RodIvpState<double> start{Vec3<double>::Zero(), Vec3<double>(1, 0, 0), Vec3<double>(0, 1, 0),
+                                    Vec3<double>(0, 0, 1), moment};
+    TaylorOptions options;
+    options.max_steps = 10 * kWeakForceSteps;
+    TaylorIvp<double> ivp(force, c.twist_ratio, options);
+    ivp.integrate(start, {c.length});
+    const double estimate = expected_taylor_steps(force, moment, c.twist_ratio, c.length);
+    EXPECT_LE(static_cast<double>(ivp.stats().steps), estimate)
+        << "|M| " << c.moment << " F " << c.force << " b " << c.twist_ratio << " L " << c.length;
+    if (c.moment == 0 && c.force == 0) {
+      EXPECT_EQ(static_cast<double>(ivp.stats().steps), c.length / 2);
+    }
+  }
+}
+
+/// The step cap by type and precision (weak_force_step_limit): 50000 in double, long double and
+/// Jets; the work of 64 x 50000 double steps in Binary128 (a step ~300 double steps) and in Mpfr
+/// (by the cost model 150 (N / 21)^2 max(1, p / 256)). A weak-force residual at 4096 bits (a
+/// Taylor step ~50 s there) is refused at once, not integrated for minutes.
+TEST(WeakForce, StepLimitBoundsTheWork) {
+  EXPECT_EQ(weak_force_step_limit<double>(), kWeakForceSteps);
+  EXPECT_EQ((weak_force_step_limit<ceres::Jet<double, 6>>()), kWeakForceSteps);
+  EXPECT_EQ(weak_force_step_limit<long double>(), kWeakForceSteps);
+  EXPECT_EQ(weak_force_step_limit<Binary128>(), 10666);
+  const auto limit_at = [](int bits) {
+    const MpfrPrecisionGuard guard(bits);
+    return weak_force_step_limit<Mpfr>();
+  };
+  EXPECT_EQ(limit_at(80), 7680);
+  EXPECT_EQ(limit_at(256), 1020);
+  EXPECT_EQ(limit_at(512), 137);
+  EXPECT_EQ(limit_at(1024), 17);
+  EXPECT_EQ(limit_at(4096), 1);
+
+  const MpfrPrecisionGuard guard(4096);
+  ProblemSpec spec = scaled_problem(ProblemKind::ClampedPinned, 1.0);
+  test::right<PinnedEnd>(spec).position = Decimal3{0.0, 0.0, 1.0};
+  const BoundaryProblem<Mpfr> problem(spec);
+  const std::vector<Mpfr> helix{Mpfr(0), Mpfr(0), Mpfr(0), Mpfr("0.3"), Mpfr("0.4"), Mpfr("0.5")};
+  std::vector<Mpfr> r(static_cast<std::size_t>(problem.num_residuals()));
+  try {
+    problem.residual<Mpfr>(helix.data(), r.data());
+    ADD_FAILURE() << "a weak-force rod was integrated at 4096 bits";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("allowed at this precision"), std::string::npos) << error.what();
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -196,6 +261,86 @@ INSTANTIATE_TEST_SUITE_P(
                       PureMomentCase{"twisted_arc", ProblemKind::ClampedClamped, 2.0, Vec3<double>(0.3, -0.5, 0.2)},
                       PureMomentCase{"straight_pinned", ProblemKind::ClampedPinned, 3.0, Vec3<double>(0, 0, 0), {Stage::Polish}}),
     [](const ::testing::TestParamInfo<PureMomentCase>& info) { return std::string(info.param.name); });
+
+/// The weak-force rod of force F at the working precision (b = 0.8; M(0) does not depend on F).
+RodParameters<Mpfr> weak_force_rod(const Mpfr& F) {
+  return RodParameters<Mpfr>{Mpfr("0.8"), F, Mpfr("0.3"), Mpfr("0.2"), Mpfr("0.4"), Mpfr("0.1"), Mpfr("0.2"), Mpfr("0.3")};
+}
+
+/// log2 of the largest |a - b| over the components, relative to max(1, |b|).
+double log2_error(const Vec3<Mpfr>& a, const Vec3<Mpfr>& b) {
+  using std::abs;
+  const Mpfr scale = std::max(Mpfr(1), Mpfr(b.norm()));
+  double worst = -1e9;
+  for (int i = 0; i < 3; ++i)
+    if (a[i] != b[i]) worst = std::max(worst, to_double(Mpfr(log2(Mpfr(abs(a[i] - b[i]) / scale)))));
+  return worst;
+}
+
+/// In Mpfr the weak-force position is the closed form's (M(0) - M(s)) / F at the working precision
+/// plus the bits it loses (ClosedFormRod::position_at_raised_precision), O(1) in s; before, a
+/// Taylor integration at the working precision, whose step costs 400 (80 bits) to 10^5 (1024
+/// bits) double steps (fuzz/regressions/closed_form/mpfr-weak-force-near-cap-slow: 10.9 s).
+/// Reference: the Taylor integration at 2p bits from the rod's state at s = 0 at 2p bits. Bound:
+/// 2^-(p - 8) relative to max(1, |R|), times |M| / (F max(1, s)) outside the regime, where the
+/// formula runs at p bits and loses up to 10 bits by design (weak_force_regime). The lost bits
+/// range from 4 to 990 (F = 1e-300); the last two forces lie 1e-9 either side of the regime's
+/// switch at s = 5 (F max(1, s) 1000 = |M(0)|).
+TEST(WeakForceMpfr, PositionAtRaisedPrecisionMatchesTaylorAtTwiceTheBits) {
+  for (const int bits : {80, 256}) {
+    std::vector<Mpfr> forces;
+    {
+      const MpfrPrecisionGuard guard(2 * bits);
+      for (const char* F : {"1e-5", "1e-12", "1e-40", "1e-300"}) forces.emplace_back(F);
+      const Mpfr moment = ClosedFormRod<Mpfr>(weak_force_rod(Mpfr("1e-5"))).state(Mpfr(0)).M.norm();
+      for (const char* side : {"0.999999999", "1.000000001"}) forces.push_back(Mpfr(moment * Mpfr(side) / 5000));
+    }
+    const std::vector<double> arcs{0.7, 5, 40};
+    for (const Mpfr& F : forces) {
+      std::vector<Vec3<Mpfr>> reference;
+      {
+        const MpfrPrecisionGuard guard(2 * bits);
+        const RodState<Mpfr> at0 = ClosedFormRod<Mpfr>(weak_force_rod(F)).state(Mpfr(0));
+        TaylorIvp<Mpfr> ivp(Vec3<Mpfr>(Mpfr(0), Mpfr(0), F), Mpfr("0.8"));
+        std::vector<Mpfr> s_out;
+        for (double s : arcs) s_out.emplace_back(s);
+        for (const RodIvpState<Mpfr>& y : ivp.integrate({at0.R, at0.d1, at0.d2, at0.d3, at0.M}, s_out))
+          reference.push_back(y.R);
+      }
+      const MpfrPrecisionGuard guard(bits);
+      const ClosedFormRod<Mpfr> rod(weak_force_rod(Mpfr(F)));
+      const double moment = to_double(rod.state(Mpfr(0)).M.norm());
+      for (std::size_t i = 0; i < arcs.size(); ++i) {
+        const double error = log2_error(rod.state(Mpfr(arcs[i])).R, reference[i]);
+        // Outside the regime the formula at p bits loses log2 of this ratio (< 10 bits).
+        const double ratio = moment / (to_double(F) * std::max(1.0, arcs[i]));
+        const bool weak = weak_force_regime(to_double(F), moment, arcs[i]);
+        const double bound = -(bits - 8) + (weak ? 0.0 : std::log2(std::max(1.0, ratio)));
+        std::printf("[ accuracy ] %d bits, F %.9g, s %g (%s): log2 |R - Taylor at 2p| = %.1f, bound %.1f\n", bits,
+                    to_double(F), arcs[i], weak ? "raised" : "at p bits", error, bound);
+        EXPECT_LT(error, bound) << bits << " bits F " << to_double(F) << " s " << arcs[i];
+      }
+    }
+  }
+}
+
+/// 4096 bits, F = 1e-10 (33 bits lost): the raised closed form in well under a second (the Taylor
+/// integration took 61 s for s = 1). Checked by dR/ds = d3 from a central difference of step
+/// h = 2^-1400, which holds to h^2 |R^(3)| + eps / h ~ 2^-2690: bound 2^-2600.
+TEST(WeakForceMpfr, FourThousandBitsByTheDerivative) {
+  const MpfrPrecisionGuard guard(4096);
+  const ClosedFormRod<Mpfr> rod(weak_force_rod(Mpfr("1e-10")));
+  const Mpfr s(1), h = ldexp(Mpfr(1), -1400);
+  const Vec3<Mpfr> ahead = rod.state(Mpfr(s + h)).R, behind = rod.state(Mpfr(s - h)).R;
+  const Vec3<Mpfr> d3 = rod.state(s).d3;
+  double worst = -1e9;
+  for (int i = 0; i < 3; ++i) {
+    using std::abs;
+    worst = std::max(worst, to_double(Mpfr(log2(Mpfr(abs((ahead[i] - behind[i]) / (2 * h) - d3[i]))))));
+  }
+  std::printf("[ accuracy ] 4096 bits, F = 1e-10: log2 |dR/ds - d3| = %.0f\n", worst);
+  EXPECT_LT(worst, -2600);
+}
 
 }  // namespace
 }  // namespace kirchhoff

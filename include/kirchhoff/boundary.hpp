@@ -433,14 +433,15 @@ std::vector<RodIvpState<S>> states_from_left_end(const RodIvpState<S>& left, con
   const S F = norm_without_underflow(force), across = norm_without_underflow(Vec3<S>(force.cross(left.d3)));
   const S moment_norm = norm_without_underflow(left.M);
   if (weak_force_regime(F, moment_norm, length) || across * 1000 <= F) {
-    // At most kWeakForceSteps steps (expected_taylor_steps): an iterate coiled further is refused
-    // (not evaluable) before the integration starts, instead of costing seconds per evaluation.
+    // At most weak_force_step_limit steps (expected_taylor_steps): an iterate coiled further is
+    // refused (not evaluable) before the integration starts, instead of costing seconds per evaluation.
     const double steps = expected_taylor_steps_from_norms(F, moment_norm, twist_ratio, length);
-    if (!(steps <= static_cast<double>(kWeakForceSteps)))
+    const long step_limit = weak_force_step_limit<S>();
+    if (!(steps <= static_cast<double>(step_limit)))
       throw std::runtime_error("the rod's Taylor integration would take about " + std::to_string(steps) +
-                               " steps, more than " + std::to_string(kWeakForceSteps));
+                               " steps, more than the " + std::to_string(step_limit) + " allowed at this precision");
     TaylorOptions options;
-    options.max_steps = kWeakForceSteps;
+    options.max_steps = step_limit;
     TaylorIvp<S> ivp(force, twist_ratio, options);
     return ivp.integrate(left, s);
   }

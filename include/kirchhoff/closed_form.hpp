@@ -145,7 +145,11 @@ class ClosedFormRod {
   RodState<T> angles_and_frame(const T& s, const Phase& ph) const;
   /// The same when z stays at z0 (stationary_): uniform rates.
   RodState<T> stationary_frame(const T& s) const;
-  /// R(s) by the Taylor integration of the whole state from s = 0 (the weak-force regime).
+  /// R(s) in the weak-force regime. Mpfr: (M(0) - M(s)) / F across Z from this rod built again at
+  /// the working precision plus the bits that formula loses, O(1) in s. The other types:
+  /// position_by_integration.
+  Vec3<T> weak_force_position(const T& s) const;
+  /// R(s) by the Taylor integration of the whole state from s = 0.
   Vec3<T> position_by_integration(const T& s) const;
   /// The constructor's work after its checks of the parameters.
   void initialise();
@@ -164,6 +168,8 @@ class ClosedFormRod {
   RodState<T> scaled_state(const T& sigma) const;
 
   bool with_position_ = true;
+  /// R across Z from M at every s, the weak-force regime too (the rod of weak_force_position).
+  bool position_from_moment_ = false;
   RodParameters<T> given_;   ///< as given
   RodParameters<T> p_;       ///< F / c^2, Mz / c, M3 / c, P / c (c = scale_), the angles as given
   T scale_{1};
@@ -196,9 +202,30 @@ bool weak_force_regime(const T& F, const T& moment_norm, const T& s) {
   return F == 0 || F * std::max<T>(T(1), T(abs(s))) * 1000 < moment_norm;
 }
 
-/// The most Taylor steps of one weak-force state (ClosedFormRod::state, BoundaryProblem::states):
-/// about 5 |M| |s| are needed, so |M| |s| <~ 10^4; further is refused instead of costing seconds.
+/// The most Taylor steps of one weak-force state in double (ClosedFormRod::state,
+/// BoundaryProblem::states; expected_taylor_steps): |M| |s| <~ 10^4 and |s| <~ 10^5; further is
+/// refused instead of costing seconds (50000 steps take ~0.16 s in double, ~0.8 s in Jet<6>).
 inline constexpr long kWeakForceSteps = 50000;
+
+/// The most Taylor steps of one weak-force state in T, so that a state costs a bounded time: the
+/// work of 64 kWeakForceSteps double steps (~10 s on the 2-core CI machine), at most
+/// kWeakForceSteps. The cost of a step in double steps, measured: long double 7 and Jets 5 to 8
+/// (both given kWeakForceSteps: a Jacobian must integrate what its residual does); Binary128
+/// (software, order 41) ~300 (320 measured); Mpfr at p bits about 150 (N / 21)^2 max(1, p / 256), N the order at
+/// p + 16 guard bits (410 at 80 bits, 3700 at 256, 1.5e5 at 1024). So Binary128 gets 10666 steps
+/// and Mpfr 7680 at 80 bits, 1020 at 256, 137 at 512, 17 at 1024 and 1 at 4096.
+template <class T>
+long weak_force_step_limit() {
+  double step_cost = 1;
+  if constexpr (std::is_same_v<T, Mpfr>) {
+    const int bits = ScalarTraits<Mpfr>::bits();
+    const double order_ratio = default_taylor_order(bits + TaylorOptions{}.guard_bits) / 21.0;
+    step_cost = 150 * order_ratio * order_ratio * std::max(1.0, bits / 256.0);
+  } else if constexpr (!std::is_floating_point_v<T> && !IsJet<T>::value) {
+    step_cost = 300;  // Binary128
+  }
+  return std::clamp(static_cast<long>(64 * kWeakForceSteps / step_cost), 1L, kWeakForceSteps);
+}
 
 /// |v| without the underflow of v.squaredNorm() (components below ~1e-154 in double, whose
 /// squares flush to 0): scaled by the largest component.
@@ -214,15 +241,17 @@ T norm_without_underflow(const Vec3<T>& v) {
 /// The Taylor steps a weak-force integration over |s| under `force` from `moment` is expected to
 /// take: about 5 per radian turned, and the frame turns by at most |s| (|M| / min(b, 1) + sqrt F)
 /// rad (|kappa| <= |M| / min(b, 1): the twist M3 / b spins the frame fast where b is small; the
-/// force bends it at a rate ~ sqrt F). Past kWeakForceSteps the integration is refused before it
-/// starts (a wild iterate of a solve, a coiled rod): bounded time per state. The norms do not
+/// force bends it at a rate ~ sqrt F); and at least |s| / 2, as a step is at most 2 long
+/// (TaylorIvp's rounding bound on R's first coefficient, |d3| = 1; a straight rod of length L
+/// takes L / 2 steps). Past weak_force_step_limit the integration is refused before it starts (a
+/// wild iterate of a solve, a coiled or very long rod): bounded time per state. The norms do not
 /// underflow (a force of 2e-308 over s = 8e165 turns 1e12 rad). NaN where an input is.
 template <class T>
 double expected_taylor_steps_from_norms(const T& force_norm, const T& moment_norm, const T& twist_ratio, const T& s) {
   using std::abs;
   using std::min;
   using std::sqrt;
-  return 5 * to_double(T(abs(s) * (moment_norm / min<T>(twist_ratio, T(1)) + sqrt(force_norm))));
+  return to_double(T(abs(s) * (5 * (moment_norm / min<T>(twist_ratio, T(1)) + sqrt(force_norm)) + 0.5)));
 }
 /// The same from the vectors, their norms taken without underflow.
 template <class T>
@@ -711,6 +740,37 @@ RodState<T> ClosedFormRod<T>::frame_state(const T& s, const T& alpha, const Heig
 }
 
 template <class T>
+Vec3<T> ClosedFormRod<T>::weak_force_position(const T& s) const {
+  // The other types integrate (at the working precision, O(|s| (|M| + lambda)) work); in Mpfr a
+  // Taylor step costs 400 to 10^5 double steps (weak_force_step_limit), so more bits are cheaper.
+  if constexpr (!std::is_same_v<T, Mpfr>) {
+    return position_by_integration(s);
+  } else {
+    using std::abs;
+    using std::max;
+    using std::sqrt;
+    const int bits = ScalarTraits<T>::bits();
+    // The bits (M(0) - M(s)) / F loses, and 32 guard bits: its rounding error ~ eps |M| / F
+    // against R ~ max(1, |s|). (The frame's own error, ~ eps lambda |s|, is the same at both.)
+    const T loss_ratio = sqrt(M0_.squaredNorm()) / (p_.F * max<T>(T(1), T(abs(s))));
+    const double lost_bits = std::max(0.0, to_double(T(log2(loss_ratio))));
+    constexpr int kMostExtraBits = 100000;  // the largest working precision
+    if (!(lost_bits <= kMostExtraBits))
+      throw InvalidInput("F", "the force is below the moment by more than 2^" + std::to_string(kMostExtraBits) +
+                                  ": the weak-force position would need more extra bits than that");
+    Vec3<T> R;
+    {
+      const MpfrPrecisionGuard guard(bits + static_cast<int>(std::ceil(lost_bits)) + 32);
+      ClosedFormRod raised(p_, true);  // p_ holds exact values: the same rod, more bits
+      raised.position_from_moment_ = true;
+      R = raised.scaled_state(s).R;
+    }
+    for (int i = 0; i < 3; ++i) detail::set_precision(R[i], bits);
+    return R;
+  }
+}
+
+template <class T>
 Vec3<T> ClosedFormRod<T>::position_by_integration(const T& s) const {
   // For s < 0 the rod run backwards: sigma = -s, d1, -d2, -d3, -M and the force -F satisfy the
   // same equations (kappa changes sign with the direction of travel).
@@ -719,19 +779,20 @@ Vec3<T> ClosedFormRod<T>::position_by_integration(const T& s) const {
   const bool backwards = s < 0;
   const T sign = backwards ? T(-1) : T(1);
   const double steps = expected_taylor_steps(Vec3<T>(T(0), T(0), p_.F), M0_, p_.twist_ratio, s);
-  if (!(steps <= static_cast<double>(kWeakForceSteps)))
-    throw InvalidInput("s", "the weak-force rod turns " + std::to_string(steps / 5) +
-                                " rad by s: more than its Taylor integration's " + std::to_string(kWeakForceSteps) +
-                                " steps allow");
+  const long step_limit = weak_force_step_limit<T>();
+  if (!(steps <= static_cast<double>(step_limit)))
+    throw InvalidInput("s", "the weak-force position to this s takes about " + std::to_string(steps) +
+                                " Taylor steps, more than the " + std::to_string(step_limit) +
+                                " allowed at this precision");
   const RodIvpState<T> start{Vec3<T>::Zero(), d10_, sign * d20_, sign * d30_, sign * M0_};
   TaylorOptions options;
-  options.max_steps = kWeakForceSteps;
+  options.max_steps = step_limit;
   TaylorIvp<T> ivp(Vec3<T>(T(0), T(0), sign * p_.F), p_.twist_ratio, options);
   try {
     return ivp.integrate(start, {backwards ? T(-s) : s})[0].R;
-  } catch (const std::runtime_error& error) {  // kWeakForceSteps reached, or the series overflowed
+  } catch (const std::runtime_error& error) {  // step_limit reached, or the series overflowed
     throw InvalidInput("s", std::string("the weak-force position is not integrable to this s (at most ") +
-                                std::to_string(kWeakForceSteps) + " Taylor steps): " + error.what());
+                                std::to_string(step_limit) + " Taylor steps): " + error.what());
   }
 }
 
@@ -812,12 +873,11 @@ RodState<T> ClosedFormRod<T>::scaled_state(const T& s_in) const {
     st = angles_and_frame(s, ph);
     RZ = with_position_ ? T(r.z1 * s + r.z2_minus_z1 * (ph.D - phase0_.D) / lambda_) : T(0);
   }
-  if (p_.F > 0 && !weak_force_regime(p_.F, T(sqrt(M0_.squaredNorm())), s)) {
+  if (p_.F > 0 && (position_from_moment_ || !weak_force_regime(p_.F, T(sqrt(M0_.squaredNorm())), s))) {
     st.R = with_position_ ? Vec3<T>((st.M[1] - M0_[1]) / p_.F, (M0_[0] - st.M[0]) / p_.F, RZ) : Vec3<T>::Zero();
   } else if (p_.F > 0) {
-    // Weak force: (M(0) - M(s))/F would lose log10(|M|/(F s)) digits; the state is integrated
-    // instead (at the working precision, O(|s| (|M| + lambda)) work).
-    st.R = position_by_integration(s);
+    // Weak force: (M(0) - M(s))/F would lose log10(|M|/(F max(1, |s|))) digits.
+    st.R = weak_force_position(s);
   } else {
     // F = 0: M is constant and d3 turns about it at the rate |M| (a helix), in closed form.
     const T w = sqrt(M0_.squaredNorm());

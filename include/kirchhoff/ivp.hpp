@@ -225,6 +225,13 @@ inline void assign_rounded(RodIvpState<T>& dst, const RodIvpState<T>& src) {
 
 }  // namespace detail
 
+/// The default Taylor order at `working_bits` significand bits: N = ceil(-ln(eps_w)/2) + 2
+/// (Jorba & Zou 2005), eps_w = 2^(1 - working_bits): 21 in double.
+inline int default_taylor_order(int working_bits) {
+  const double ln_eps = (1 - working_bits) * std::log(2.0);
+  return static_cast<int>(std::ceil(-ln_eps / 2)) + 2;
+}
+
 struct TaylorOptions {
   /// Taylor order N; 0 chooses N = ceil(-ln(eps_w)/2) + 2 (Jorba & Zou 2005), eps_w the working
   /// epsilon: 21 for double, 97 at 256 bits (+16 guard bits). The step is h = rho eps_w^(1/N),
@@ -276,9 +283,7 @@ class TaylorIvp {
 
   /// Order the integrator uses at the current precision.
   int order() const {
-    if (options_.order > 0) return options_.order;
-    const double ln_eps = (1 - working_bits()) * std::log(2.0);
-    return static_cast<int>(std::ceil(-ln_eps / 2)) + 2;
+    return options_.order > 0 ? options_.order : default_taylor_order(working_bits());
   }
 
   /// Taylor coefficients c[k] = y^(k)(0)/k!, k = 0..N, of the solution through y0, at the
