@@ -223,8 +223,10 @@ TEST(WeakForce, StepEstimateBoundsTheStepsTaken) {
 
 /// The step cap by type and precision (weak_force_step_limit): 50000 in double, long double and
 /// Jets; the work of 64 x 50000 double steps in Binary128 (a step ~300 double steps) and in Mpfr
-/// (by the cost model 150 (N / 21)^2 max(1, p / 256)). A weak-force residual at 4096 bits (a
-/// Taylor step ~50 s there) is refused at once, not integrated for minutes.
+/// (by the cost model 150 (N / 21)^2 max(1, p / 256)). At 4096 bits (a Taylor step ~50 s) a
+/// residual that must be integrated (the force exactly along d3, where the closed form's axes are
+/// undefined) is refused at once, not integrated for minutes; with the force 1e-2 rad off d3 it
+/// is the closed form's, and finite.
 TEST(WeakForce, StepLimitBoundsTheWork) {
   EXPECT_EQ(weak_force_step_limit<double>(), kWeakForceSteps);
   EXPECT_EQ((weak_force_step_limit<ceres::Jet<double, 6>>()), kWeakForceSteps);
@@ -241,17 +243,20 @@ TEST(WeakForce, StepLimitBoundsTheWork) {
   EXPECT_EQ(limit_at(4096), 1);
 
   const MpfrPrecisionGuard guard(4096);
-  ProblemSpec spec = scaled_problem(ProblemKind::ClampedPinned, 1.0);
+  ProblemSpec spec = scaled_problem(ProblemKind::ClampedPinned, 1.0);  // d3 = e_z at the clamp
   test::right<PinnedEnd>(spec).position = Decimal3{0.0, 0.0, 1.0};
   const BoundaryProblem<Mpfr> problem(spec);
-  const std::vector<Mpfr> helix{Mpfr(0), Mpfr(0), Mpfr(0), Mpfr("0.3"), Mpfr("0.4"), Mpfr("0.5")};
   std::vector<Mpfr> r(static_cast<std::size_t>(problem.num_residuals()));
+  const std::vector<Mpfr> axial{Mpfr(0), Mpfr(0), Mpfr("0.5"), Mpfr("0.3"), Mpfr("0.4"), Mpfr("0.5")};
   try {
-    problem.residual<Mpfr>(helix.data(), r.data());
-    ADD_FAILURE() << "a weak-force rod was integrated at 4096 bits";
+    problem.residual<Mpfr>(axial.data(), r.data());
+    ADD_FAILURE() << "a rod with the force along d3 was integrated at 4096 bits";
   } catch (const std::runtime_error& error) {
     EXPECT_NE(std::string(error.what()).find("allowed at this precision"), std::string::npos) << error.what();
   }
+  const std::vector<Mpfr> off_axis{Mpfr("5e-3"), Mpfr(0), Mpfr("0.5"), Mpfr("0.3"), Mpfr("0.4"), Mpfr("0.5")};
+  problem.residual<Mpfr>(off_axis.data(), r.data());
+  for (const Mpfr& ri : r) EXPECT_TRUE(is_finite(ri));
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -340,6 +345,66 @@ TEST(WeakForceMpfr, FourThousandBitsByTheDerivative) {
   }
   std::printf("[ accuracy ] 4096 bits, F = 1e-10: log2 |dR/ds - d3| = %.0f\n", worst);
   EXPECT_LT(worst, -2600);
+}
+
+/// The left-load kinds' states in Mpfr (states_from_left_end) are the closed form's in the
+/// weak-force regime and at force 0 (the helix about the moment), not the Taylor integration (a
+/// step ~3700 double steps at 256 bits, capped by weak_force_step_limit), wherever the axis Z
+/// (force, or moment at force 0) is more than 1e-3 rad from d3; just outside that (1.001e-3 rad,
+/// the axis at 4 x 10 + 32 more bits) and inside (1e-10 rad, integrated). Against the Taylor
+/// integration at 2p bits from the same left state: every vector within 2^-(p - 8) (1 + |M| s)
+/// relative to max(1, |v|). The unloaded rod is straight, exactly.
+TEST(WeakForceMpfr, LeftEndStatesByTheClosedFormMatchTaylorAtTwiceTheBits) {
+  const int bits = 256;
+  const MpfrPrecisionGuard guard(bits);
+  // A left frame away from the axes: d1, d2, d3 from rotations by 0.3 and 0.7 rad.
+  const Mpfr c1 = cos(Mpfr("0.3")), s1 = sin(Mpfr("0.3")), c2 = cos(Mpfr("0.7")), s2 = sin(Mpfr("0.7"));
+  const Vec3<Mpfr> d1(c1, s1, Mpfr(0)), d2(-s1 * c2, c1 * c2, s2), d3(s1 * s2, -c1 * s2, c2);
+  const Vec3<Mpfr> moment(Mpfr("0.3"), Mpfr("-0.4"), Mpfr("0.5"));
+  const Vec3<Mpfr> across_d3 = d3.cross(Vec3<Mpfr>(Mpfr(1), Mpfr(0), Mpfr(0))).normalized();
+  struct Case {
+    const char* name;
+    Vec3<Mpfr> force, moment;
+  };
+  const std::vector<Case> cases{
+      {"force 0", Vec3<Mpfr>::Zero(), moment},
+      {"force 1e-30 (weak)", Vec3<Mpfr>(Mpfr("1e-30"), Mpfr("2e-30"), Mpfr("-1e-30")), moment},
+      {"force 1e-5 (weak)", Vec3<Mpfr>(Mpfr("1e-5"), Mpfr(0), Mpfr("1e-5")), moment},
+      {"force 0.3, 1.001e-3 rad from d3", Vec3<Mpfr>(Mpfr("0.3") * (d3 + Mpfr("1.001e-3") * across_d3)), moment},
+      {"force 0.3, 1e-2 rad from d3", Vec3<Mpfr>(Mpfr("0.3") * (d3 + Mpfr("1e-2") * across_d3)), moment},
+      {"force 0, moment 1.001e-3 rad from d3", Vec3<Mpfr>::Zero(),
+       Vec3<Mpfr>(Mpfr("0.6") * (d3 + Mpfr("1.001e-3") * across_d3))},
+      {"force 0.3, 1e-10 rad from d3 (integrated)", Vec3<Mpfr>(Mpfr("0.3") * (d3 + Mpfr("1e-10") * across_d3)),
+       moment},
+  };
+  const Mpfr b("0.8"), length(5);
+  const std::vector<Mpfr> arcs{Mpfr(0), Mpfr(1), Mpfr(5)};
+  for (const Case& c : cases) {
+    const RodIvpState<Mpfr> left{Vec3<Mpfr>(Mpfr("0.1"), Mpfr(0), Mpfr("-0.2")), d1, d2, d3, c.moment};
+    const std::vector<RodIvpState<Mpfr>> states = states_from_left_end(left, c.force, b, length, arcs);
+    std::vector<RodIvpState<Mpfr>> reference;
+    {
+      const MpfrPrecisionGuard twice(2 * bits);
+      reference = TaylorIvp<Mpfr>(c.force, b).integrate(left, arcs);
+    }
+    const double moment_norm = to_double(Mpfr(c.moment.norm()));
+    for (std::size_t i = 0; i < arcs.size(); ++i) {
+      double worst = -1e9;
+      for (int v = 0; v < 5; ++v)
+        worst = std::max(worst, log2_error(detail::block(states[i], v), detail::block(reference[i], v)));
+      const double bound = -(bits - 8) + std::log2(1 + moment_norm * to_double(arcs[i]));
+      std::printf("[ accuracy ] 256 bits, %s, s %g: log2 |state - Taylor at 512| = %.1f, bound %.1f\n", c.name,
+                  to_double(arcs[i]), worst, bound);
+      EXPECT_LT(worst, bound) << c.name << " s " << to_double(arcs[i]);
+    }
+  }
+  const RodIvpState<Mpfr> unloaded{Vec3<Mpfr>::Zero(), d1, d2, d3, Vec3<Mpfr>::Zero()};
+  const RodIvpState<Mpfr> end =
+      states_from_left_end<Mpfr>(unloaded, Vec3<Mpfr>::Zero(), b, Mpfr(1e6), std::vector<Mpfr>{Mpfr(1e6)})[0];
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(end.R[k], Mpfr(Mpfr(1e6) * d3[k]));
+    EXPECT_EQ(end.d1[k], d1[k]);
+  }
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <tuple>
@@ -416,11 +417,57 @@ std::vector<RodIvpState<S>> placed_states(const PlacedRod<S>& placed, const std:
   return out;
 }
 
+namespace detail {
+
+/// states_from_left_end's route in Mpfr: the closed form (place_from_loads) wherever its axis Z
+/// (along the force, or along the moment at force 0) is defined and not along d3, and then also
+/// in the weak-force regime (ClosedFormRod takes the bits its position loses there) and at force
+/// 0 (the helix about the moment). The axis Y = Z x d3 / |Z x d3| and 1 - z0 lose about
+/// 3 log2(|Z| / |Z x d3|) bits, so 4 log2(|Z| / |Z x d3|) + 32 are added to the working precision.
+/// The unloaded rod is straight: R = R(0) + s d3. Nothing (the caller integrates) where Z lies
+/// within 1e-3 rad of d3.
+template <class S>
+std::optional<std::vector<RodIvpState<S>>> mpfr_states_by_closed_form(const RodIvpState<S>& left,
+                                                                      const Vec3<S>& force, const S& F,
+                                                                      const S& across, const S& twist_ratio,
+                                                                      const std::vector<S>& s) {
+  const bool axis_is_force = F > 0;
+  const S axis_norm = axis_is_force ? F : norm_without_underflow(left.M);
+  const S axis_across = axis_is_force ? across : norm_without_underflow(Vec3<S>(left.M.cross(left.d3)));
+  if (axis_norm == 0) {  // no force, no moment
+    std::vector<RodIvpState<S>> states;
+    for (const S& si : s) states.push_back({Vec3<S>(left.R + si * left.d3), left.d1, left.d2, left.d3, left.M});
+    return states;
+  }
+  // Within 1e-3 rad of d3 the caller integrates: there the closed form's state at s = 0 was off by
+  // 2^-202 (Z at 1e-10 rad from d3) and 2^-220 (1e-12) at 256 bits whatever bits were added, a
+  // fixed-precision step not yet found. Further off, the axis Y and 1 - z0 ~ angle^2 / 2 lose
+  // about 3 log2(1 / angle) bits: 4 log2(1 / angle) + 32 are added.
+  if (!(axis_across * 1000 > axis_norm)) return std::nullopt;
+  using std::log2;
+  const double extra_bits = 4 * std::ceil(std::max(0.0, to_double(S(log2(S(axis_norm / axis_across)))))) + 32;
+  if (!(extra_bits <= 100000)) return std::nullopt;
+  const int bits = ScalarTraits<S>::bits();
+  std::vector<RodIvpState<S>> states;
+  {
+    const MpfrPrecisionGuard guard(bits + static_cast<int>(extra_bits));  // inputs exact at more bits
+    PlacedRod<S> placed = place_from_loads<S>(left.d1, left.d2, left.d3, force, left.M);
+    placed.origin = left.R;
+    placed.parameters.twist_ratio = twist_ratio;
+    states = placed_states(placed, s);
+  }
+  for (RodIvpState<S>& y : states) set_precision(y, bits);
+  return states;
+}
+
+}  // namespace detail
+
 /// The states at the arc lengths s (0 <= s[0] <= ... <= length) of a rod of `length` from its
 /// state `left` at s = 0 under the constant internal force (global frame, scaled units): by the
 /// closed form (place_from_loads); in the weak-force regime (weak_force_regime over `length`) or
 /// with the force within 1e-3 rad of left.d3, by the Taylor integration, which is differentiable
-/// through force = 0 and force || d3, where the closed form's axes are not. The route of
+/// through force = 0 and force || d3, where the closed form's axes are not (Mpfr, which carries
+/// no derivatives, integrates only where they are undefined: mpfr_states_by_closed_form). The route of
 /// BoundaryProblem::states for the kinds whose unknowns are the left-end loads, and of each
 /// segment of the multiple-shooting stage.
 template <class S>
@@ -432,6 +479,11 @@ std::vector<RodIvpState<S>> states_from_left_end(const RodIvpState<S>& left, con
   // underflow, only decide the regime and the step estimate (their derivatives at 0 are not used).
   const S F = norm_without_underflow(force), across = norm_without_underflow(Vec3<S>(force.cross(left.d3)));
   const S moment_norm = norm_without_underflow(left.M);
+  if constexpr (std::is_same_v<S, Mpfr>) {
+    // Mpfr has no Jets to carry through force = 0: the closed form everywhere it is defined, as a
+    // Taylor step costs 400 to 10^5 double steps there (weak_force_step_limit).
+    if (auto states = detail::mpfr_states_by_closed_form(left, force, F, across, twist_ratio, s)) return *states;
+  }
   if (weak_force_regime(F, moment_norm, length) || across * 1000 <= F) {
     // At most weak_force_step_limit steps (expected_taylor_steps): an iterate coiled further is
     // refused (not evaluable) before the integration starts, instead of costing seconds per evaluation.
