@@ -420,8 +420,8 @@ std::vector<RodIvpState<S>> placed_states(const PlacedRod<S>& placed, const std:
 namespace detail {
 
 /// states_from_left_end's route in Mpfr: the closed form (place_from_loads) wherever its axis Z
-/// (along the force, or along the moment at force 0) is defined and not along d3, and then also
-/// in the weak-force regime (ClosedFormRod takes the bits its position loses there) and at force
+/// (along the force, or along the moment at force 0) lies more than 1e-3 rad from d3, the
+/// weak-force regime included (ClosedFormRod takes the bits its position loses there) and force
 /// 0 (the helix about the moment). The axis Y = Z x d3 / |Z x d3| and 1 - z0 lose about
 /// 3 log2(|Z| / |Z x d3|) bits, so 4 log2(|Z| / |Z x d3|) + 32 are added to the working precision.
 /// The unloaded rod is straight: R = R(0) + s d3. Nothing (the caller integrates) where Z lies
@@ -467,7 +467,7 @@ std::optional<std::vector<RodIvpState<S>>> mpfr_states_by_closed_form(const RodI
 /// closed form (place_from_loads); in the weak-force regime (weak_force_regime over `length`) or
 /// with the force within 1e-3 rad of left.d3, by the Taylor integration, which is differentiable
 /// through force = 0 and force || d3, where the closed form's axes are not (Mpfr, which carries
-/// no derivatives, integrates only where they are undefined: mpfr_states_by_closed_form). The route of
+/// no derivatives, integrates only within 1e-3 rad of d3: mpfr_states_by_closed_form). The route of
 /// BoundaryProblem::states for the kinds whose unknowns are the left-end loads, and of each
 /// segment of the multiple-shooting stage.
 template <class S>

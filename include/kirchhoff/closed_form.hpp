@@ -99,7 +99,8 @@ class ClosedFormRod {
 
   /// The state at s (any real s; s < 0 continues the rod backwards); every number finite, else
   /// InvalidInput("s", ...): s not finite, a phase with no digit left (|u| eps > K), a weak-force
-  /// position past kWeakForceSteps, or a state that overflows T.
+  /// position past weak_force_step_limit, or a state that overflows T; in Mpfr InvalidInput("F")
+  /// where the weak-force position would need more than 100000 extra bits.
   RodState<T> state(const T& s) const;
   /// States at many s, each O(1).
   std::vector<RodState<T>> states(const std::vector<T>& s) const;
