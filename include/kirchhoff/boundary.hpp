@@ -439,10 +439,11 @@ std::optional<std::vector<RodIvpState<S>>> mpfr_states_by_closed_form(const RodI
     for (const S& si : s) states.push_back({Vec3<S>(left.R + si * left.d3), left.d1, left.d2, left.d3, left.M});
     return states;
   }
-  // Within 1e-3 rad of d3 the caller integrates: there the closed form's state at s = 0 was off by
-  // 2^-202 (Z at 1e-10 rad from d3) and 2^-220 (1e-12) at 256 bits whatever bits were added, a
-  // fixed-precision step not yet found. Further off, the axis Y and 1 - z0 ~ angle^2 / 2 lose
-  // about 3 log2(1 / angle) bits: 4 log2(1 / angle) + 32 are added.
+  // Within 1e-3 rad of d3 the caller integrates: the closed form takes the tilt of d3 from
+  // z0 = Z . d3 alone (sin(beta0) = sqrt(1 - z0^2)), so a frame orthonormal to 2^-p moves d3 by
+  // 2^-p / angle^2 (at 1e-10 rad, 2^-226 at 256 bits whatever bits were added; with an exactly
+  // orthonormal frame the added bits hold). Further off, the axis Y and 1 - z0 ~ angle^2 / 2
+  // lose about 3 log2(1 / angle) bits: 4 log2(1 / angle) + 32 are added.
   if (!(axis_across * 1000 > axis_norm)) return std::nullopt;
   using std::log2;
   const double extra_bits = 4 * std::ceil(std::max(0.0, to_double(S(log2(S(axis_norm / axis_across)))))) + 32;
