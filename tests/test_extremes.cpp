@@ -14,7 +14,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -419,6 +421,91 @@ TEST(ExtremesSolve, LengthsFrom1em6To1e6) {
     const SolveSummary<double> summary = solve<double>(io::parse_problem_text(problem_text(L)));
     ASSERT_EQ(summary.status, SolveStatus::Converged) << "L = " << L << ": " << summary.message;
     for (int j = 0; j < 2; ++j) EXPECT_NEAR(summary.unknowns[j] * L, reference.unknowns[j], 1e-9) << "L = " << L;
+  }
+}
+
+/// The clamped-loaded problem with d3L = e_z and the end force 0.7 (sin theta, 0, cos theta):
+/// d3L within theta of Z (z0 = cos theta), end moment (0.1, -0.2, 0.3), L = 3, b = 0.8, EI = 1.
+template <class T>
+Problem<T> force_near_d3(double theta) {
+  Problem<T> p;
+  p.rod = {T(3), T(0.8), T(1)};
+  p.left = {Vec3<T>(T(0), T(0), T(0)), Vec3<T>(T(1), T(0), T(0)), Vec3<T>(T(0), T(1), T(0))};
+  p.right = LoadedEnd<T>{Vec3<T>(T(0.7 * std::sin(theta)), T(0), T(0.7 * std::cos(theta))),
+                         Vec3<T>(T(0.1), T(-0.2), T(0.3))};
+  return p;
+}
+
+/// The largest |r_i - r_i(512 bits)| of the residual at (M3, P) = (0.3, 0.2) in T, the same
+/// input numbers.
+template <class T>
+double residual_error_near_d3(double theta) {
+  std::vector<Mpfr> reference(3);
+  {
+    MpfrPrecisionGuard high(512);
+    const Mpfr x[2] = {Mpfr(0.3), Mpfr(0.2)};
+    BoundaryProblem<Mpfr>(force_near_d3<Mpfr>(theta)).residual<Mpfr>(x, reference.data());
+  }
+  std::vector<T> r(3);
+  const T x[2] = {T(0.3), T(0.2)};
+  BoundaryProblem<T>(force_near_d3<T>(theta)).template residual<T>(x, r.data());
+  MpfrPrecisionGuard high(512);
+  double worst = 0;
+  for (int i = 0; i < 3; ++i) worst = std::max(worst, to_double(Mpfr(abs(Mpfr(Mpfr(r[i]) - reference[i])))));
+  return worst;
+}
+
+/// d3L within theta of the force (z0 -> 1 off the pole): the residual at fixed unknowns within
+/// 64 eps / theta of 512 bits, in double for theta = 1e-2 to 1e-13 and at 256 bits to 1e-30.
+/// 1 / theta is the unknowns' conditioning: P = beta'(0) is the tilt rate in the plane of Z and
+/// d3L, which turns by delta / theta when the force's direction moves by delta (its rounding).
+/// Before sin(beta0) was passed to the closed form beside z0 (RodParameters::sin_beta0), 1 - z0
+/// from z0 was off by eps, alpha'(0) by eps / theta^2: 1.4e-5 in double at theta = 1e-6, the
+/// problem refused ("Mz: must equal M3") for 1e-13 <= theta <= 1e-8 where z0 rounds to 1, and
+/// 2^-220 at 256 bits at theta = 1e-6.
+TEST(ExtremesNearPole, ClampedLoadedResidualWithinTheConditioning) {
+  const double eps = std::numeric_limits<double>::epsilon();
+  for (double theta : {1e-2, 1e-4, 1e-6, 1e-8, 1e-10, 1e-12, 1e-13}) {
+    const double error = residual_error_near_d3<double>(theta);
+    std::printf("theta %g: double %.3g (bound %.3g)\n", theta, error, 64 * eps / theta);
+    EXPECT_LE(error, 64 * eps / theta) << "theta = " << theta;
+  }
+  MpfrPrecisionGuard guard(256);
+  const double eps256 = std::ldexp(1.0, -255);
+  for (double theta : {1e-2, 1e-6, 1e-15, 1e-30}) {
+    const double error = residual_error_near_d3<Mpfr>(theta);
+    std::printf("theta %g: 256 bits 2^%.1f (bound 2^%.1f)\n", theta, std::log2(error), std::log2(64 * eps256 / theta));
+    EXPECT_LE(error, 64 * eps256 / theta) << "theta = " << theta;
+  }
+}
+
+/// The same problem solved in double at theta = 1e-6 and 1e-9 (refused before the fix) to the
+/// residual's floor there, tolerance 100 eps / theta (measured floor: 1.4e-10 at 1e-6): the end
+/// position and frame within one tolerance of the 256-bit solve.
+TEST(ExtremesNearPole, ClampedLoadedSolvesWithTheForceWithinTheta) {
+  for (double theta : {1e-6, 1e-9}) {
+    SolveOptions options;
+    options.stages = {Stage::Ceres, Stage::Polish};
+    options.tolerance = 100 * std::numeric_limits<double>::epsilon() / theta;
+    const BoundaryProblem<double> problem(force_near_d3<double>(theta));
+    const SolveSummary<double> summary = solve<double>(problem, problem, {0.3, 0.1}, options);
+    ASSERT_TRUE(summary.IsSolutionUsable()) << "theta = " << theta << ": " << summary.BriefReport();
+    const RodSample<double> end = problem.ends(summary.unknowns).second;
+    MpfrPrecisionGuard guard(256);
+    SolveOptions high = options;
+    high.tolerance = 1e-60;
+    const BoundaryProblem<Mpfr> problem256(force_near_d3<Mpfr>(theta));
+    const std::vector<Mpfr> start{Mpfr(summary.unknowns[0]), Mpfr(summary.unknowns[1])};
+    const SolveSummary<Mpfr> reference = solve<Mpfr>(problem256, problem, start, high);
+    ASSERT_TRUE(reference.IsSolutionUsable()) << reference.BriefReport();
+    const RodSample<Mpfr> end256 = problem256.ends(reference.unknowns).second;
+    double worst = 0;
+    for (int i = 0; i < 3; ++i)
+      for (const auto& [a, b] : {std::pair{end.position[i], end256.position[i]}, std::pair{end.d1[i], end256.d1[i]},
+                                 std::pair{end.d2[i], end256.d2[i]}})
+        worst = std::max(worst, std::abs(a - to_double(b)));
+    std::printf("theta %g: tolerance %.3g, end state within %.3g of 256 bits\n", theta, options.tolerance, worst);
+    EXPECT_LT(worst, options.tolerance) << "theta = " << theta;
   }
 }
 

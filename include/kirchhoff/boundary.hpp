@@ -180,6 +180,7 @@ class LoadedModel {
     p.Mz = cast<S>(moment_).dot(Z);
     if (!degenerate_) {
       p.z0 = Z.dot(d3);
+      p.sin_beta0 = sqrt(Z.cross(d3).squaredNorm());
       p.alpha0 = S(0);
       const Vec3<S> Y = placed.axes.col(1);
       p.gamma0 = atan2(d1.dot(Y), d1.dot(Y.cross(d3)));
@@ -191,6 +192,7 @@ class LoadedModel {
     // d3'(0) = kappa x d3 = kappa2 d1 - kappa1 d2 = +-P (cos alpha0, sin alpha0, 0) in XYZ.
     const bool top = Z.dot(d3) > 0;
     p.z0 = top ? S(1) : S(-1);
+    p.sin_beta0 = S(0);
     p.M3 = top ? p.Mz : S(-p.Mz);
     const Vec3<S> bend = placed.axes.transpose() * Vec3<S>(x[1] * d1 - x[0] * d2);
     p.P = sqrt(bend[0] * bend[0] + bend[1] * bend[1]);
@@ -249,6 +251,7 @@ class PositionModel {
 
   template <class S>
   PlacedRod<S> place(const RodAtClamp<D>& rod, const S* x) const {
+    using std::abs;
     using std::atan2;
     using std::cos;
     using std::sin;
@@ -272,9 +275,10 @@ class PositionModel {
     p.M3 = x[1];
     p.P = x[3];
     p.z0 = cos(beta0);
+    p.sin_beta0 = abs(sin(beta0));
     p.alpha0 = beta0 >= 0 ? S(0) : pi;
     // gamma0: from the frame (alpha0, |beta0|, 0) to d1L about d3L.
-    const S ca = cos(p.alpha0), sa = sin(p.alpha0), cb = p.z0, sb = sqrt((1 - cb) * (1 + cb));
+    const S ca = cos(p.alpha0), sa = sin(p.alpha0), cb = p.z0, sb = p.sin_beta0;
     const Vec3<S> e1 = placed.axes * Vec3<S>(ca * cb, sa * cb, -sb);
     const Vec3<S> e2 = placed.axes * Vec3<S>(-sa, ca, S(0));
     p.gamma0 = atan2(d1.dot(e2), d1.dot(e1));
@@ -741,8 +745,8 @@ RodIvpState<D> BoundaryProblem<D>::initial_state(const std::vector<D>& x) const 
   // in the frame (alpha0, beta0, gamma0); no elliptic function is involved.
   const PlacedRod<D> placed = place<D>(x.data());
   const RodParameters<D>& p = placed.parameters;
-  const D sb = sqrt((1 - p.z0) * (1 + p.z0));
-  const D alpha_sinb = sb > 0 ? D((p.Mz - p.M3 * p.z0) / sb) : D(0);
+  const detail::InitialTilt<D> tilt = detail::initial_tilt(p);
+  const D alpha_sinb = tilt.sin_beta0 > 0 ? D(tilt.q0 / tilt.sin_beta0) : D(0);
   const D cg = cos(p.gamma0), sg = sin(p.gamma0);
   const D k1 = -alpha_sinb * cg + p.P * sg, k2 = alpha_sinb * sg + p.P * cg;
   y.M = k1 * rod_.d1 + k2 * rod_.d2 + p.M3 * rod_.d3;

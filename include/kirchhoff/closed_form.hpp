@@ -38,7 +38,55 @@ struct RodParameters {
   T z0;           ///< cos(beta0), in [-1, 1]
   T alpha0{0};     ///< alpha(0), radians
   T gamma0{0};     ///< gamma(0), radians
+  /// sin(beta0) >= 0 where the caller knows it better than sqrt(1 - z0^2) does: z0 rounded by
+  /// eps moves 1 - z0 by eps, so near z0 = +-1 the tilt from z0 alone is off by eps / sin(beta0)
+  /// and alpha'(0) by eps / sin^2(beta0). < 0: not given (taken from z0). When given,
+  /// |z0^2 + sin_beta0^2 - 1| <= 2^-16, else InvalidInput("sin_beta0").
+  T sin_beta0{-1};
 };
+
+namespace detail {
+
+/// The tilt of d3(0) from Z and what it sets: z0, 1 - z0, 1 + z0, sin^2(beta0), sin(beta0) and
+/// q0 = Mz - M3 z0 = alpha'(0) sin^2(beta0). For |z0| > 1/2 with sin(beta0) given, the small
+/// complement is sin^2 / (1 +- |z0|) (a few ulps relative), z0 is taken back from it (so that
+/// z0 and 1 -+ z0 agree to one rounding at any precision: the weak-force position divides their
+/// disagreement by F), and q0 = (Mz -+ M3) +- M3 (1 -+ z0), so that none loses digits as
+/// d3 -> +-Z; elsewhere by subtraction, as from z0 alone.
+template <class T>
+struct InitialTilt {
+  T z0, one_minus_z0, one_plus_z0, sin2_beta0, sin_beta0, q0;
+};
+
+template <class T>
+InitialTilt<T> initial_tilt(const RodParameters<T>& p) {
+  using std::sqrt;
+  InitialTilt<T> t{p.z0, 1 - p.z0, 1 + p.z0, T(0), T(0), T(0)};
+  const bool sin_given = p.sin_beta0 >= 0;
+  if (sin_given && p.z0 > T(0.5)) {
+    t.sin2_beta0 = p.sin_beta0 * p.sin_beta0;
+    t.one_minus_z0 = t.sin2_beta0 / t.one_plus_z0;
+    t.z0 = 1 - t.one_minus_z0;
+    t.one_plus_z0 = 1 + t.z0;
+  } else if (sin_given && p.z0 < T(-0.5)) {
+    t.sin2_beta0 = p.sin_beta0 * p.sin_beta0;
+    t.one_plus_z0 = t.sin2_beta0 / t.one_minus_z0;
+    t.z0 = t.one_plus_z0 - 1;
+    t.one_minus_z0 = 1 - t.z0;
+  } else {
+    t.sin2_beta0 = t.one_minus_z0 * t.one_plus_z0;
+  }
+  t.sin_beta0 = sin_given ? p.sin_beta0 : T(sqrt(t.sin2_beta0));
+  if (t.z0 > T(0.5))
+    t.q0 = (p.Mz - p.M3) + p.M3 * t.one_minus_z0;
+  else if (t.z0 < T(-0.5))
+    t.q0 = (p.Mz + p.M3) - p.M3 * t.one_plus_z0;
+  else
+    t.q0 = p.Mz - p.M3 * t.z0;
+  return t;
+}
+
+}  // namespace detail
 
 /// The state of the rod at arc length s, all vectors in XYZ.
 template <class T>
@@ -353,7 +401,7 @@ template <class T>
 void ClosedFormRod<T>::initialise() {
   using std::abs;
   using std::sqrt;
-  for (T* x : {&p_.twist_ratio, &p_.F, &p_.Mz, &p_.M3, &p_.P, &p_.z0, &p_.alpha0, &p_.gamma0})
+  for (T* x : {&p_.twist_ratio, &p_.F, &p_.Mz, &p_.M3, &p_.P, &p_.z0, &p_.alpha0, &p_.gamma0, &p_.sin_beta0})
     *x = at_working_precision(*x);
   const auto require = [](bool ok, const char* field, const char* what) {
     if (!ok) throw InvalidInput(field, what);
@@ -366,6 +414,14 @@ void ClosedFormRod<T>::initialise() {
   require(is_finite(p_.z0) && p_.z0 >= -1 && p_.z0 <= 1, "z0", "must be in [-1, 1]");
   require(is_finite(p_.alpha0), "alpha0", "must be finite");
   require(is_finite(p_.gamma0), "gamma0", "must be finite");
+  {
+    // A check of a redundant input, not a tolerance of the result: loose (2^-16 in z0^2 + sin^2)
+    // so that parameters made at p bits pass when raised to more (weak_force_position).
+    using std::abs;
+    const T& sb = p_.sin_beta0;
+    require(is_finite(sb) && (sb < 0 || abs(p_.z0 * p_.z0 + sb * sb - 1) <= T(1.0 / 65536)), "sin_beta0",
+            "must be < 0 (not given) or sin(beta0) = sqrt(1 - z0^2)");
+  }
   given_ = p_;
   // Scale invariance: the rod of (F c^2, M c, P c) at s / c is the rod of (F, M, P) at s, with
   // kappa and M times c and R over c. Integrals far from 1 are brought near it by a power of two
@@ -388,9 +444,10 @@ void ClosedFormRod<T>::initialise() {
   const T &F = p_.F, &Mz = p_.Mz, &M3 = p_.M3, &P = p_.P, &z0 = p_.z0, &b = p_.twist_ratio;
   A_ = (Mz - M3) / 2;
   B_ = (Mz + M3) / 2;
-  const T one_minus_z0 = 1 - z0, one_plus_z0 = 1 + z0;
-  const T sin2_beta0 = one_minus_z0 * one_plus_z0;
-  const T q0 = Mz - M3 * z0;
+  const detail::InitialTilt<T> tilt = detail::initial_tilt(p_);
+  p_.z0 = tilt.z0;  // z0 consistent with sin(beta0) when that is given (z0 is a reference to it)
+  const T &one_minus_z0 = tilt.one_minus_z0, &one_plus_z0 = tilt.one_plus_z0;
+  const T &sin2_beta0 = tilt.sin2_beta0, &q0 = tilt.q0;
   // alpha'(0) = q0 / sin^2(beta0); at z0 = +-1 only the removable part is left.
   T alpha_rate0;
   if (sin2_beta0 > 0) {
@@ -420,8 +477,8 @@ void ClosedFormRod<T>::initialise() {
     r.m1 = T(1);
     using std::cos;
     using std::sin;
-    const T sin_beta0 = sqrt(sin2_beta0);  // d3 = (cos alpha0 sin beta0, sin alpha0 sin beta0, z0)
-    d30_ = Vec3<T>(cos(p_.alpha0) * sin_beta0, sin(p_.alpha0) * sin_beta0, z0);
+    // d3 = (cos alpha0 sin beta0, sin alpha0 sin beta0, z0)
+    d30_ = Vec3<T>(cos(p_.alpha0) * tilt.sin_beta0, sin(p_.alpha0) * tilt.sin_beta0, z0);
     M0_ = Vec3<T>::Zero();
     return;
   }
