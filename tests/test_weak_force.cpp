@@ -136,9 +136,11 @@ TEST_P(PureMoment, SolvesInDoubleFromTheSolutionAndFromNearbyStarts) {
     ASSERT_EQ(s.status, SolveStatus::Converged) << s.BriefReport();
     // The straight clamped-pinned rod is one of a family (any axial force): only the moment is
     // fixed, to the conditioning of the family's members (1e-12 x ~1e4: 1.9e-8 measured from the
-    // nearby start since the Jacobian at P = 0, the straight rod's, is right; 1e-8 before).
+    // nearby start since the Jacobian at P = 0, the straight rod's, is right; 1e-8 before; 3.2e-8
+    // since sin(beta0) is passed to the closed form beside z0: another rounding, which member is
+    // reached moves with it).
     const bool family = GetParam().kind == ProblemKind::ClampedPinned;
-    for (int i = family ? 3 : 0; i < 6; ++i) EXPECT_NEAR(s.unknowns[i], truth()[i], family ? 3e-8 : 1e-9) << test::kForceMomentNames[i];
+    for (int i = family ? 3 : 0; i < 6; ++i) EXPECT_NEAR(s.unknowns[i], truth()[i], family ? 5e-8 : 1e-9) << test::kForceMomentNames[i];
   }
 }
 
@@ -350,10 +352,12 @@ TEST(WeakForceMpfr, FourThousandBitsByTheDerivative) {
 /// The left-load kinds' states in Mpfr (states_from_left_end) are the closed form's in the
 /// weak-force regime and at force 0 (the helix about the moment), not the Taylor integration (a
 /// step ~3700 double steps at 256 bits, capped by weak_force_step_limit), wherever the axis Z
-/// (force, or moment at force 0) is more than 1e-3 rad from d3; just outside that (1.001e-3 rad,
-/// the axis at 4 x 10 + 32 more bits) and inside (1e-10 rad, integrated). Against the Taylor
-/// integration at 2p bits from the same left state: every vector within 2^-(p - 8) (1 + |M| s)
-/// relative to max(1, |v|). The unloaded rod is straight, exactly.
+/// (force, or moment at force 0) is not along d3: at 1e-2 to 1e-60 rad from it (the axis at
+/// 2 log2(1 / angle) + 32 more bits, the frame orthonormal there), and along d3 to rounding.
+/// Against the Taylor integration at 2p bits from the same left state: every vector within
+/// 2^-(p - 8) (1 + |M| s) relative to max(1, |v|). The unloaded rod is straight, exactly. Before
+/// the frame was made orthonormal at the added bits and sin(beta0) passed beside z0, the closed
+/// form's M(0) was off by 2^-p / angle (2^-226 at 1e-10 rad) and MPFR integrated within 1e-3 rad.
 TEST(WeakForceMpfr, LeftEndStatesByTheClosedFormMatchTaylorAtTwiceTheBits) {
   const int bits = 256;
   const MpfrPrecisionGuard guard(bits);
@@ -370,12 +374,15 @@ TEST(WeakForceMpfr, LeftEndStatesByTheClosedFormMatchTaylorAtTwiceTheBits) {
       {"force 0", Vec3<Mpfr>::Zero(), moment},
       {"force 1e-30 (weak)", Vec3<Mpfr>(Mpfr("1e-30"), Mpfr("2e-30"), Mpfr("-1e-30")), moment},
       {"force 1e-5 (weak)", Vec3<Mpfr>(Mpfr("1e-5"), Mpfr(0), Mpfr("1e-5")), moment},
-      {"force 0.3, 1.001e-3 rad from d3", Vec3<Mpfr>(Mpfr("0.3") * (d3 + Mpfr("1.001e-3") * across_d3)), moment},
       {"force 0.3, 1e-2 rad from d3", Vec3<Mpfr>(Mpfr("0.3") * (d3 + Mpfr("1e-2") * across_d3)), moment},
-      {"force 0, moment 1.001e-3 rad from d3", Vec3<Mpfr>::Zero(),
-       Vec3<Mpfr>(Mpfr("0.6") * (d3 + Mpfr("1.001e-3") * across_d3))},
-      {"force 0.3, 1e-10 rad from d3 (integrated)", Vec3<Mpfr>(Mpfr("0.3") * (d3 + Mpfr("1e-10") * across_d3)),
-       moment},
+      {"force 0.3, 1e-3 rad from d3", Vec3<Mpfr>(Mpfr("0.3") * (d3 + Mpfr("1e-3") * across_d3)), moment},
+      {"force 0.3, 1e-10 rad from d3", Vec3<Mpfr>(Mpfr("0.3") * (d3 + Mpfr("1e-10") * across_d3)), moment},
+      {"force 0.3, 1e-30 rad from d3", Vec3<Mpfr>(Mpfr("0.3") * (d3 + Mpfr("1e-30") * across_d3)), moment},
+      {"force 0.3, 1e-60 rad from d3", Vec3<Mpfr>(Mpfr("0.3") * (d3 + Mpfr("1e-60") * across_d3)), moment},
+      {"force 0.3 d3 (along d3 to rounding)", Vec3<Mpfr>(Mpfr("0.3") * d3), moment},
+      {"force 0, moment 1e-3 rad from d3", Vec3<Mpfr>::Zero(), Vec3<Mpfr>(Mpfr("0.6") * (d3 + Mpfr("1e-3") * across_d3))},
+      {"force 0, moment 1e-12 rad from d3", Vec3<Mpfr>::Zero(),
+       Vec3<Mpfr>(Mpfr("0.6") * (d3 + Mpfr("1e-12") * across_d3))},
   };
   const Mpfr b("0.8"), length(5);
   const std::vector<Mpfr> arcs{Mpfr(0), Mpfr(1), Mpfr(5)};

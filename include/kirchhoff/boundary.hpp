@@ -99,11 +99,13 @@ PlacedRod<S> place_from_loads(const Vec3<S>& d1, const Vec3<S>& d2, const Vec3<S
   const S Mn = sqrt(moment.squaredNorm());
   const Vec3<S> Z = p.F > 0 ? Vec3<S>(force / p.F) : (Mn > 0 ? Vec3<S>(moment / Mn) : d3);
   const Vec3<S> y = Z.cross(d3);
-  const Vec3<S> Y = y / sqrt(y.squaredNorm());
+  const S ny = sqrt(y.squaredNorm());
+  const Vec3<S> Y = y / ny;
   placed.axes.col(0) = Y.cross(Z);
   placed.axes.col(1) = Y;
   placed.axes.col(2) = Z;
   p.z0 = Z.dot(d3);
+  p.sin_beta0 = ny;
   p.alpha0 = S(0);
   p.gamma0 = atan2(d1.dot(Y), d1.dot(Y.cross(d3)));
   p.Mz = moment.dot(Z);
@@ -424,12 +426,13 @@ std::vector<RodIvpState<S>> placed_states(const PlacedRod<S>& placed, const std:
 namespace detail {
 
 /// states_from_left_end's route in Mpfr: the closed form (place_from_loads) wherever its axis Z
-/// (along the force, or along the moment at force 0) lies more than 1e-3 rad from d3, the
-/// weak-force regime included (ClosedFormRod takes the bits its position loses there) and force
-/// 0 (the helix about the moment). The axis Y = Z x d3 / |Z x d3| and 1 - z0 lose about
-/// 3 log2(|Z| / |Z x d3|) bits, so 4 log2(|Z| / |Z x d3|) + 32 are added to the working precision.
-/// The unloaded rod is straight: R = R(0) + s d3. Nothing (the caller integrates) where Z lies
-/// within 1e-3 rad of d3.
+/// (along the force, or along the moment at force 0) is not along d3, the weak-force regime
+/// included (ClosedFormRod takes the bits its position loses there) and force 0 (the helix about
+/// the moment). At the angle theta = |Z x d3| / |Z| from d3 the decomposition of M(0) into
+/// (Mz, M3, P) loses log2(1 / theta) bits, and the frame's own rounding (orthonormal to 2^-p)
+/// is amplified as much: 2 log2(1 / theta) + 32 bits are added, and the frame is made
+/// orthonormal at them (it moves by 2^-p). The unloaded rod is straight: R = R(0) + s d3.
+/// Nothing (the caller integrates) where Z is along d3 to the working precision.
 template <class S>
 std::optional<std::vector<RodIvpState<S>>> mpfr_states_by_closed_form(const RodIvpState<S>& left,
                                                                       const Vec3<S>& force, const S& F,
@@ -443,20 +446,20 @@ std::optional<std::vector<RodIvpState<S>>> mpfr_states_by_closed_form(const RodI
     for (const S& si : s) states.push_back({Vec3<S>(left.R + si * left.d3), left.d1, left.d2, left.d3, left.M});
     return states;
   }
-  // Within 1e-3 rad of d3 the caller integrates: the closed form takes the tilt of d3 from
-  // z0 = Z . d3 alone (sin(beta0) = sqrt(1 - z0^2)), so a frame orthonormal to 2^-p moves d3 by
-  // 2^-p / angle^2 (at 1e-10 rad, 2^-226 at 256 bits whatever bits were added; with an exactly
-  // orthonormal frame the added bits hold). Further off, the axis Y and 1 - z0 ~ angle^2 / 2
-  // lose about 3 log2(1 / angle) bits: 4 log2(1 / angle) + 32 are added.
-  if (!(axis_across * 1000 > axis_norm)) return std::nullopt;
+  // Measured (/tmp probe, 256 bits, Z at 1e-2 to 1e-60 rad from d3, the frame rounded to 256
+  // bits): with the frame made orthonormal at p + k bits, M(0) is off by
+  // 2^-(p + k - log2(1 / theta)) and the frame by its 2^-p move; without, M(0) by 2^-p / theta
+  // whatever k.
+  if (!(axis_across > 0)) return std::nullopt;
   using std::log2;
-  const double extra_bits = 4 * std::ceil(std::max(0.0, to_double(S(log2(S(axis_norm / axis_across)))))) + 32;
+  const double extra_bits = 2 * std::ceil(std::max(0.0, to_double(S(log2(S(axis_norm / axis_across)))))) + 32;
   if (!(extra_bits <= 100000)) return std::nullopt;
   const int bits = ScalarTraits<S>::bits();
   std::vector<RodIvpState<S>> states;
   {
     const MpfrPrecisionGuard guard(bits + static_cast<int>(extra_bits));  // inputs exact at more bits
-    PlacedRod<S> placed = place_from_loads<S>(left.d1, left.d2, left.d3, force, left.M);
+    const OrthonormalPair<S> frame = nearest_orthonormal(left.d1, left.d2);
+    PlacedRod<S> placed = place_from_loads<S>(frame.d1, frame.d2, Vec3<S>(frame.d1.cross(frame.d2)), force, left.M);
     placed.origin = left.R;
     placed.parameters.twist_ratio = twist_ratio;
     states = placed_states(placed, s);
@@ -472,7 +475,7 @@ std::optional<std::vector<RodIvpState<S>>> mpfr_states_by_closed_form(const RodI
 /// closed form (place_from_loads); in the weak-force regime (weak_force_regime over `length`) or
 /// with the force within 1e-3 rad of left.d3, by the Taylor integration, which is differentiable
 /// through force = 0 and force || d3, where the closed form's axes are not (Mpfr, which carries
-/// no derivatives, integrates only within 1e-3 rad of d3: mpfr_states_by_closed_form). The route of
+/// no derivatives, integrates only with its axis along d3: mpfr_states_by_closed_form). The route of
 /// BoundaryProblem::states for the kinds whose unknowns are the left-end loads, and of each
 /// segment of the multiple-shooting stage.
 template <class S>

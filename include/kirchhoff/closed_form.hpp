@@ -819,7 +819,12 @@ Vec3<T> ClosedFormRod<T>::weak_force_position(const T& s) const {
     Vec3<T> R;
     {
       const MpfrPrecisionGuard guard(bits + static_cast<int>(std::ceil(lost_bits)) + 32);
-      ClosedFormRod raised(p_, true);  // p_ holds exact values: the same rod, more bits
+      // p_ holds exact values: the same rod, more bits. Its z0 is exact there, and so are 1 -+ z0
+      // by subtraction; sin(beta0), consistent with z0 only to p bits, would tilt the raised rod
+      // by 2^-p, which (M(0) - M(s)) / F amplifies by |M| / F (2^-165 at 256 bits, F = 1e-30).
+      RodParameters<T> exact = p_;
+      exact.sin_beta0 = T(-1);
+      ClosedFormRod raised(exact, true);
       raised.position_from_moment_ = true;
       R = raised.scaled_state(s).R;
     }
