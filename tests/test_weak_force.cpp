@@ -331,6 +331,28 @@ TEST(WeakForceMpfr, PositionAtRaisedPrecisionMatchesTaylorAtTwiceTheBits) {
   }
 }
 
+/// A weak-force rod given sin(beta0) beside z0 (as the boundary kinds give it; z0 = -0.737 takes
+/// the complement 1 + z0 from it): R at s = 1, 256 bits, equal to the rod from z0 alone at 512
+/// bits within 2^-(p - 8), F = 1e-30, 1e-10, 1e-5. weak_force_position rebuilt the rod at more
+/// bits with the sin, consistent with z0 only to 2^-p, and R was off by 2^-165 at F = 1e-30.
+TEST(WeakForceMpfr, PositionWithSinBeta0GivenMatchesZ0Alone) {
+  const int bits = 256;
+  const MpfrPrecisionGuard guard(bits);
+  for (const char* force : {"1e-30", "1e-10", "1e-5"}) {
+    const RodParameters<Mpfr> p{Mpfr("0.8"), Mpfr(force), Mpfr("0.3"), Mpfr("-0.4"), Mpfr("0.25"), Mpfr("-0.737"),
+                                Mpfr("0.2"), Mpfr("0.1")};
+    RodParameters<Mpfr> with_sin = p;
+    with_sin.sin_beta0 = sqrt(Mpfr(1 - p.z0 * p.z0));
+    const Vec3<Mpfr> R = ClosedFormRod<Mpfr>(with_sin).state(Mpfr(1)).R;
+    const MpfrPrecisionGuard twice(2 * bits);
+    const Vec3<Mpfr> reference = ClosedFormRod<Mpfr>(p).state(Mpfr(1)).R;
+    double worst = -1e9;
+    for (int i = 0; i < 3; ++i) worst = std::max(worst, to_double(Mpfr(log2(abs(Mpfr(R[i] - reference[i]))))));
+    std::printf("[ accuracy ] F = %s, sin(beta0) given: log2 |R - R(512 bits)| = %.1f\n", force, worst);
+    EXPECT_LT(worst, -(bits - 8)) << "F = " << force;
+  }
+}
+
 /// 4096 bits, F = 1e-10 (33 bits lost): the raised closed form in well under a second (the Taylor
 /// integration took 61 s for s = 1). Checked by dR/ds = d3 from a central difference of step
 /// h = 2^-1400, which holds to h^2 |R^(3)| + eps / h ~ 2^-2690: bound 2^-2600.

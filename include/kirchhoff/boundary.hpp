@@ -453,19 +453,14 @@ std::optional<std::vector<RodIvpState<S>>> mpfr_states_by_closed_form(const RodI
   if (!(axis_across > 0)) return std::nullopt;
   using std::log2;
   const double extra_bits = 2 * std::ceil(std::max(0.0, to_double(S(log2(S(axis_norm / axis_across)))))) + 32;
-  if (!(extra_bits <= 100000)) return std::nullopt;
-  const int bits = ScalarTraits<S>::bits();
-  std::vector<RodIvpState<S>> states;
-  {
-    const MpfrPrecisionGuard guard(bits + static_cast<int>(extra_bits));  // inputs exact at more bits
+  if (!(extra_bits <= kMostExtraBits)) return std::nullopt;
+  return at_extra_bits(static_cast<int>(extra_bits), [&] {
     const OrthonormalPair<S> frame = nearest_orthonormal(left.d1, left.d2);
     PlacedRod<S> placed = place_from_loads<S>(frame.d1, frame.d2, Vec3<S>(frame.d1.cross(frame.d2)), force, left.M);
     placed.origin = left.R;
     placed.parameters.twist_ratio = twist_ratio;
-    states = placed_states(placed, s);
-  }
-  for (RodIvpState<S>& y : states) set_precision(y, bits);
-  return states;
+    return placed_states(placed, s);
+  });
 }
 
 }  // namespace detail
@@ -486,22 +481,18 @@ std::vector<RodIvpState<S>> states_from_left_end(const RodIvpState<S>& left, con
   // along d3 (the straight rod under axial load) it is undefined. The norms, taken without
   // underflow, only decide the regime and the step estimate (their derivatives at 0 are not used).
   const S F = norm_without_underflow(force), across = norm_without_underflow(Vec3<S>(force.cross(left.d3)));
-  const S moment_norm = norm_without_underflow(left.M);
   if constexpr (std::is_same_v<S, Mpfr>) {
     // Mpfr has no Jets to carry through force = 0: the closed form everywhere it is defined, as a
     // Taylor step costs 400 to 10^5 double steps there (weak_force_step_limit).
     if (auto states = detail::mpfr_states_by_closed_form(left, force, F, across, twist_ratio, s)) return *states;
   }
+  const S moment_norm = norm_without_underflow(left.M);
   if (weak_force_regime(F, moment_norm, length) || across * 1000 <= F) {
     // At most weak_force_step_limit steps (expected_taylor_steps): an iterate coiled further is
     // refused (not evaluable) before the integration starts, instead of costing seconds per evaluation.
-    const double steps = expected_taylor_steps_from_norms(F, moment_norm, twist_ratio, length);
-    const long step_limit = weak_force_step_limit<S>();
-    if (!(steps <= static_cast<double>(step_limit)))
-      throw std::runtime_error("the rod's Taylor integration would take about " + std::to_string(steps) +
-                               " steps, more than the " + std::to_string(step_limit) + " allowed at this precision");
-    TaylorOptions options;
-    options.max_steps = step_limit;
+    const TaylorOptions options = capped_weak_force_options<S>(
+        expected_taylor_steps_from_norms(F, moment_norm, twist_ratio, length),
+        [](const std::string& why) { throw std::runtime_error("the rod's Taylor integration would take " + why); });
     TaylorIvp<S> ivp(force, twist_ratio, options);
     return ivp.integrate(left, s);
   }

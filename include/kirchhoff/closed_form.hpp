@@ -276,6 +276,44 @@ long weak_force_step_limit() {
   return std::clamp(static_cast<long>(64 * kWeakForceSteps / step_cost), 1L, kWeakForceSteps);
 }
 
+/// TaylorOptions capping a weak-force integration at weak_force_step_limit<T>() steps, for one
+/// expected to take `steps` (expected_taylor_steps). Past the cap, refuse(why) is called before
+/// any step and throws the caller's error; why = "about N Taylor steps, more than the L allowed
+/// at this precision".
+template <class T, class Refuse>
+TaylorOptions capped_weak_force_options(double steps, const Refuse& refuse) {
+  const long limit = weak_force_step_limit<T>();
+  if (!(steps <= static_cast<double>(limit)))
+    refuse("about " + std::to_string(steps) + " Taylor steps, more than the " + std::to_string(limit) +
+           " allowed at this precision");
+  TaylorOptions options;
+  options.max_steps = limit;
+  return options;
+}
+
+/// The most bits one raised-precision evaluation in Mpfr adds to the working precision
+/// (ClosedFormRod::weak_force_position, mpfr_states_by_closed_form; the largest precision the
+/// program takes). Past it the first refuses, naming F, and the second leaves the state to the
+/// Taylor route.
+inline constexpr int kMostExtraBits = 100000;
+
+namespace detail {
+
+/// evaluate() at the working precision plus extra_bits (<= kMostExtraBits; the inputs it reads
+/// are exact there), its result (a Vec3 or states) rounded back to the working precision.
+template <class Evaluate>
+auto at_extra_bits(int extra_bits, const Evaluate& evaluate) {
+  const int bits = ScalarTraits<Mpfr>::bits();
+  auto result = [&] {
+    const MpfrPrecisionGuard guard(bits + extra_bits);
+    return evaluate();
+  }();
+  set_precision(result, bits);
+  return result;
+}
+
+}  // namespace detail
+
 /// |v| without the underflow of v.squaredNorm() (components below ~1e-154 in double, whose
 /// squares flush to 0): scaled by the largest component.
 template <class T>
@@ -807,29 +845,23 @@ Vec3<T> ClosedFormRod<T>::weak_force_position(const T& s) const {
     using std::abs;
     using std::max;
     using std::sqrt;
-    const int bits = ScalarTraits<T>::bits();
     // The bits (M(0) - M(s)) / F loses, and 32 guard bits: its rounding error ~ eps |M| / F
     // against R ~ max(1, |s|). (The frame's own error, ~ eps lambda |s|, is the same at both.)
     const T loss_ratio = sqrt(M0_.squaredNorm()) / (p_.F * max<T>(T(1), T(abs(s))));
     const double lost_bits = std::max(0.0, to_double(T(log2(loss_ratio))));
-    constexpr int kMostExtraBits = 100000;  // the largest working precision
     if (!(lost_bits <= kMostExtraBits))
       throw InvalidInput("F", "the force is below the moment by more than 2^" + std::to_string(kMostExtraBits) +
                                   ": the weak-force position would need more extra bits than that");
-    Vec3<T> R;
-    {
-      const MpfrPrecisionGuard guard(bits + static_cast<int>(std::ceil(lost_bits)) + 32);
-      // p_ holds exact values: the same rod, more bits. Its z0 is exact there, and so are 1 -+ z0
-      // by subtraction; sin(beta0), consistent with z0 only to p bits, would tilt the raised rod
-      // by 2^-p, which (M(0) - M(s)) / F amplifies by |M| / F (2^-165 at 256 bits, F = 1e-30).
-      RodParameters<T> exact = p_;
-      exact.sin_beta0 = T(-1);
+    // p_ holds exact values: the same rod, more bits. Its z0 is exact there, and so are 1 -+ z0
+    // by subtraction; sin(beta0), consistent with z0 only to p bits, would tilt the raised rod
+    // by 2^-p, which (M(0) - M(s)) / F amplifies by |M| / F (2^-165 at 256 bits, F = 1e-30).
+    RodParameters<T> exact = p_;
+    exact.sin_beta0 = T(-1);
+    return detail::at_extra_bits(static_cast<int>(std::ceil(lost_bits)) + 32, [&] {
       ClosedFormRod raised(exact, true);
       raised.position_from_moment_ = true;
-      R = raised.scaled_state(s).R;
-    }
-    for (int i = 0; i < 3; ++i) detail::set_precision(R[i], bits);
-    return R;
+      return raised.scaled_state(s).R;
+    });
   }
 }
 
@@ -841,21 +873,16 @@ Vec3<T> ClosedFormRod<T>::position_by_integration(const T& s) const {
   using std::sqrt;
   const bool backwards = s < 0;
   const T sign = backwards ? T(-1) : T(1);
-  const double steps = expected_taylor_steps(Vec3<T>(T(0), T(0), p_.F), M0_, p_.twist_ratio, s);
-  const long step_limit = weak_force_step_limit<T>();
-  if (!(steps <= static_cast<double>(step_limit)))
-    throw InvalidInput("s", "the weak-force position to this s takes about " + std::to_string(steps) +
-                                " Taylor steps, more than the " + std::to_string(step_limit) +
-                                " allowed at this precision");
+  const TaylorOptions options = capped_weak_force_options<T>(
+      expected_taylor_steps(Vec3<T>(T(0), T(0), p_.F), M0_, p_.twist_ratio, s),
+      [](const std::string& why) { throw InvalidInput("s", "the weak-force position to this s takes " + why); });
   const RodIvpState<T> start{Vec3<T>::Zero(), d10_, sign * d20_, sign * d30_, sign * M0_};
-  TaylorOptions options;
-  options.max_steps = step_limit;
   TaylorIvp<T> ivp(Vec3<T>(T(0), T(0), sign * p_.F), p_.twist_ratio, options);
   try {
     return ivp.integrate(start, {backwards ? T(-s) : s})[0].R;
-  } catch (const std::runtime_error& error) {  // step_limit reached, or the series overflowed
+  } catch (const std::runtime_error& error) {  // the step cap reached, or the series overflowed
     throw InvalidInput("s", std::string("the weak-force position is not integrable to this s (at most ") +
-                                std::to_string(step_limit) + " Taylor steps): " + error.what());
+                                std::to_string(options.max_steps) + " Taylor steps): " + error.what());
   }
 }
 

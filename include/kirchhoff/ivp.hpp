@@ -212,9 +212,18 @@ inline const Vec3<T>& block(const RodIvpState<T>& y, int i) {
 }
 
 template <class T>
+inline void set_precision(Vec3<T>& v, int bits) {
+  for (int a = 0; a < 3; ++a) set_precision(v[a], bits);
+}
+
+template <class T>
 inline void set_precision(RodIvpState<T>& y, int bits) {
-  for (int i = 0; i < 5; ++i)
-    for (int a = 0; a < 3; ++a) set_precision(block(y, i)[a], bits);
+  for (int i = 0; i < 5; ++i) set_precision(block(y, i), bits);
+}
+
+template <class T>
+inline void set_precision(std::vector<RodIvpState<T>>& states, int bits) {
+  for (RodIvpState<T>& y : states) set_precision(y, bits);
 }
 
 template <class T>
