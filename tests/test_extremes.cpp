@@ -436,23 +436,36 @@ Problem<T> force_near_d3(double theta) {
   return p;
 }
 
-/// The largest |r_i - r_i(512 bits)| of the residual at (M3, P) = (0.3, 0.2) in T, the same
-/// input numbers.
-template <class T>
-double residual_error_near_d3(double theta) {
-  std::vector<Mpfr> reference(3);
+/// The largest |r_i - r_i(512 bits)| of a problem's residual at x in T, from the same input
+/// numbers; make(S()) poses the problem in the scalar S.
+template <class T, class Make>
+double residual_error_against_512_bits(const Make& make, const std::vector<double>& x) {
+  const auto residual = [&](auto scalar) {
+    using S = decltype(scalar);
+    const BoundaryProblem<S> problem(make(scalar));
+    std::vector<S> xs, r(problem.num_residuals());
+    for (double v : x) xs.push_back(S(v));
+    problem.template residual<S>(xs.data(), r.data());
+    return r;
+  };
+  std::vector<Mpfr> reference;
   {
     MpfrPrecisionGuard high(512);
-    const Mpfr x[2] = {Mpfr(0.3), Mpfr(0.2)};
-    BoundaryProblem<Mpfr>(force_near_d3<Mpfr>(theta)).residual<Mpfr>(x, reference.data());
+    reference = residual(Mpfr(0));
   }
-  std::vector<T> r(3);
-  const T x[2] = {T(0.3), T(0.2)};
-  BoundaryProblem<T>(force_near_d3<T>(theta)).template residual<T>(x, r.data());
+  const std::vector<T> r = residual(T(0));
   MpfrPrecisionGuard high(512);
   double worst = 0;
-  for (int i = 0; i < 3; ++i) worst = std::max(worst, to_double(Mpfr(abs(Mpfr(Mpfr(r[i]) - reference[i])))));
+  for (std::size_t i = 0; i < r.size(); ++i)
+    worst = std::max(worst, to_double(Mpfr(abs(Mpfr(Mpfr(r[i]) - reference[i])))));
   return worst;
+}
+
+/// The clamped-loaded residual of force_near_d3 at (M3, P) = (0.3, 0.2) in T against 512 bits.
+template <class T>
+double residual_error_near_d3(double theta) {
+  return residual_error_against_512_bits<T>([theta](auto s) { return force_near_d3<decltype(s)>(theta); },
+                                            {0.3, 0.2});
 }
 
 /// d3L within theta of the force (z0 -> 1 off the pole): the residual at fixed unknowns within
@@ -476,6 +489,29 @@ TEST(ExtremesNearPole, ClampedLoadedResidualWithinTheConditioning) {
     const double error = residual_error_near_d3<Mpfr>(theta);
     std::printf("theta %g: 256 bits 2^%.1f (bound 2^%.1f)\n", theta, std::log2(error), std::log2(64 * eps256 / theta));
     EXPECT_LE(error, 64 * eps256 / theta) << "theta = " << theta;
+  }
+}
+
+/// clamped-position with its unknown beta0 = theta (d3L turned by theta from Z) and
+/// Mz = M3 + 0.1 theta (the bending at s = 0 of order 0.1): the residual at (Mz, M3, beta0, P) =
+/// (0.3 + 0.1 theta, 0.3, theta, 0.2) within 64 eps / theta of 512 bits, double from theta =
+/// 1e-2 to 1e-12. 1 / theta is the conditioning in Mz and M3, whose difference sets the bending
+/// as (Mz - M3) / theta. Before sin(beta0) was passed, cos(beta0) rounded to 1 from theta = 1e-8
+/// and the residual was refused ("Mz: must equal M3").
+TEST(ExtremesNearPole, ClampedPositionResidualAtSmallBeta0WithinTheConditioning) {
+  const auto position_problem = [](auto scalar) {
+    using S = decltype(scalar);
+    Problem<S> p;
+    p.rod = {S(3), S(0.8), S(1)};
+    p.left = {Vec3<S>(S(0), S(0), S(0)), Vec3<S>(S(1), S(0), S(0)), Vec3<S>(S(0), S(1), S(0))};
+    p.right = PositionEnd<S>{Vec3<S>(S(0.5), S(0.2), S(2.5)), S(0.7)};
+    return p;
+  };
+  const double eps = std::numeric_limits<double>::epsilon();
+  for (double theta : {1e-2, 1e-4, 1e-6, 1e-8, 1e-10, 1e-12}) {
+    const double error = residual_error_against_512_bits<double>(position_problem, {0.3 + 0.1 * theta, 0.3, theta, 0.2});
+    std::printf("beta0 %g: double %.3g (bound %.3g)\n", theta, error, 64 * eps / theta);
+    EXPECT_LE(error, 64 * eps / theta) << "beta0 = " << theta;
   }
 }
 

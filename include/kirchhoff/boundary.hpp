@@ -446,10 +446,10 @@ std::optional<std::vector<RodIvpState<S>>> mpfr_states_by_closed_form(const RodI
     for (const S& si : s) states.push_back({Vec3<S>(left.R + si * left.d3), left.d1, left.d2, left.d3, left.M});
     return states;
   }
-  // Measured (/tmp probe, 256 bits, Z at 1e-2 to 1e-60 rad from d3, the frame rounded to 256
-  // bits): with the frame made orthonormal at p + k bits, M(0) is off by
-  // 2^-(p + k - log2(1 / theta)) and the frame by its 2^-p move; without, M(0) by 2^-p / theta
-  // whatever k.
+  // Measured (a probe at 256 bits, Z 1e-2 to 1e-60 rad from d3, the frame rounded to 256 bits):
+  // with the frame made orthonormal at p + k bits, M(0) is off by 2^-(p + k - log2(1 / theta))
+  // and the frame by its 2^-p move; without, M(0) by 2^-p / theta whatever k. Asserted at those
+  // angles against the Taylor IVP at 2p bits: WeakForceMpfr.LeftEndStatesByTheClosedForm....
   if (!(axis_across > 0)) return std::nullopt;
   using std::log2;
   const double extra_bits = 2 * std::ceil(std::max(0.0, to_double(S(log2(S(axis_norm / axis_across)))))) + 32;

@@ -6,7 +6,8 @@
 /// The reference frame XYZ has Z along the (constant) force and its origin at s = 0. Euler angles
 /// are z-y-z: (d1 d2 d3) = Rz(alpha) Ry(beta) Rz(gamma), z = cos(beta).
 /// Inputs are the integrals F >= 0, Mz, M3, the initial rate P = beta'(0) and the initial angles
-/// z0 = cos(beta0), alpha0, gamma0. The energy H and the cubic's roots follow from them.
+/// z0 = cos(beta0), alpha0, gamma0 (and sin(beta0) beside z0 where the caller knows it better:
+/// near z0 = +-1). The energy H and the cubic's roots follow from them.
 ///
 /// Every state is O(1) work at any s (no integration from 0): one sn/cn/dn and one Carlson loop.
 
