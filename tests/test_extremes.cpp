@@ -424,16 +424,22 @@ TEST(ExtremesSolve, LengthsFrom1em6To1e6) {
   }
 }
 
-/// The clamped-loaded problem with d3L = e_z and the end force 0.7 (sin theta, 0, cos theta):
-/// d3L within theta of Z (z0 = cos theta), end moment (0.1, -0.2, 0.3), L = 3, b = 0.8, EI = 1.
-template <class T>
-Problem<T> force_near_d3(double theta) {
+/// A rod of L = 3, b = 0.8, EI = 1 clamped at the origin with d3L = e_z (d1L = e_x), in T.
+template <class T, class End>
+Problem<T> clamped_along_z(End right) {
   Problem<T> p;
   p.rod = {T(3), T(0.8), T(1)};
   p.left = {Vec3<T>(T(0), T(0), T(0)), Vec3<T>(T(1), T(0), T(0)), Vec3<T>(T(0), T(1), T(0))};
-  p.right = LoadedEnd<T>{Vec3<T>(T(0.7 * std::sin(theta)), T(0), T(0.7 * std::cos(theta))),
-                         Vec3<T>(T(0.1), T(-0.2), T(0.3))};
+  p.right = std::move(right);
   return p;
+}
+
+/// The clamped-loaded problem clamped_along_z with the end force 0.7 (sin theta, 0, cos theta):
+/// d3L within theta of Z (z0 = cos theta), end moment (0.1, -0.2, 0.3).
+template <class T>
+Problem<T> force_near_d3(double theta) {
+  return clamped_along_z<T>(LoadedEnd<T>{Vec3<T>(T(0.7 * std::sin(theta)), T(0), T(0.7 * std::cos(theta))),
+                                         Vec3<T>(T(0.1), T(-0.2), T(0.3))});
 }
 
 /// The largest |r_i - r_i(512 bits)| of a problem's residual at x in T, from the same input
@@ -492,8 +498,9 @@ TEST(ExtremesNearPole, ClampedLoadedResidualWithinTheConditioning) {
   }
 }
 
-/// clamped-position with its unknown beta0 = theta (d3L turned by theta from Z) and
-/// Mz = M3 + 0.1 theta (the bending at s = 0 of order 0.1): the residual at (Mz, M3, beta0, P) =
+/// clamped-position (clamped_along_z, right end (0.5, 0.2, 2.5), tension 0.7) with its unknown
+/// beta0 = theta (d3L turned by theta from Z) and Mz = M3 + 0.1 theta (the bending at s = 0 of
+/// order 0.1): the residual at (Mz, M3, beta0, P) =
 /// (0.3 + 0.1 theta, 0.3, theta, 0.2) within 64 eps / theta of 512 bits, double from theta =
 /// 1e-2 to 1e-12. 1 / theta is the conditioning in Mz and M3, whose difference sets the bending
 /// as (Mz - M3) / theta. Before sin(beta0) was passed, cos(beta0) rounded to 1 from theta = 1e-8
@@ -501,11 +508,7 @@ TEST(ExtremesNearPole, ClampedLoadedResidualWithinTheConditioning) {
 TEST(ExtremesNearPole, ClampedPositionResidualAtSmallBeta0WithinTheConditioning) {
   const auto position_problem = [](auto scalar) {
     using S = decltype(scalar);
-    Problem<S> p;
-    p.rod = {S(3), S(0.8), S(1)};
-    p.left = {Vec3<S>(S(0), S(0), S(0)), Vec3<S>(S(1), S(0), S(0)), Vec3<S>(S(0), S(1), S(0))};
-    p.right = PositionEnd<S>{Vec3<S>(S(0.5), S(0.2), S(2.5)), S(0.7)};
-    return p;
+    return clamped_along_z<S>(PositionEnd<S>{Vec3<S>(S(0.5), S(0.2), S(2.5)), S(0.7)});
   };
   const double eps = std::numeric_limits<double>::epsilon();
   for (double theta : {1e-2, 1e-4, 1e-6, 1e-8, 1e-10, 1e-12}) {
