@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ensembles/continuation.hpp"
 #include "ensembles/output_file.hpp"
 #include "ensembles/table_text.hpp"
 #include "kirchhoff/decimal.hpp"
@@ -129,6 +130,7 @@ struct Group {
   std::vector<std::string> unknowns;    ///< the representative: the smallest residual
   double residual_norm = std::numeric_limits<double>::infinity();
   int deflation_finds = 0;
+  int branch_finds = 0;
   Equilibrium equilibrium;
 };
 
@@ -138,8 +140,41 @@ Group& group_of(std::vector<Group>& groups, const std::vector<std::string>& unkn
   auto it = std::find_if(groups.begin(), groups.end(),
                          [&](const Group& g) { return same_unknowns(x, parse_doubles(g.unknowns), tolerance); });
   if (it != groups.end()) return *it;
-  groups.push_back({{}, unknowns, std::numeric_limits<double>::infinity(), 0, {}});
-  return groups.back();
+  Group& added = groups.emplace_back();
+  added.unknowns = unknowns;
+  return added;
+}
+
+/// At most this many equilibria have their branch traced (BasinOptions::branches): crossings
+/// found on a branch are traced in turn, and a problem with a root on every branch must end.
+constexpr std::size_t kMostTracedBranches = 64;
+
+/// BasinOptions::branches: each group's branch in the length, from L to L / 4; every converged
+/// row at exactly L past the start (the requested value, met again after a fold) joins its group
+/// or makes one, traced in turn. A branch that cannot be traced is skipped (the map goes on).
+void add_branch_crossings(const ProblemSpec& spec, const BasinOptions& options,
+                          const std::vector<std::string>& names, std::vector<Group>& groups) {
+  BranchOptions branch;
+  branch.parameter = parse_branch_parameter("length");
+  branch.to = Decimal(spec.rod.length.value / 4);
+  branch.at = {spec.rod.length};
+  branch.precision_bits = options.precision_bits;
+  branch.solve = options.solve;
+  branch.solve.stages = {Stage::Polish};  // the start is a root already
+  for (std::size_t i = 0; i < groups.size() && i < kMostTracedBranches; ++i) {
+    ProblemSpec from = spec;
+    from.start.clear();
+    for (std::size_t k = 0; k < names.size(); ++k)
+      from.start[names[k]] = Decimal(groups[i].unknowns[k], std::stod(groups[i].unknowns[k]));
+    std::vector<std::vector<std::string>> crossings;
+    try {
+      for (const BranchPoint& p : trace_branch(from, branch).points)
+        if (p.kind == BranchPointKind::At && p.status == SolveStatus::Converged) crossings.push_back(p.unknowns);
+    } catch (const std::exception&) {
+      continue;
+    }
+    for (const std::vector<std::string>& x : crossings) ++group_of(groups, x, options.same_unknowns).branch_finds;
+  }
 }
 
 }  // namespace
@@ -207,6 +242,7 @@ std::vector<Equilibrium> find_equilibria(const ProblemSpec& spec, const BasinOpt
   }
   for (const BasinStart& s : starts)
     for (const std::vector<std::string>& root : s.deflated_roots) ++group_of(groups, root, options.same_unknowns).deflation_finds;
+  if (options.branches) add_branch_crossings(spec, options, BoundaryProblem<double>(spec).unknown_names(), groups);
   for (Group& g : groups) g.equilibrium = describe_equilibrium(spec, options, g.unknowns);
   // The same shape reached with other unknowns (a family, a symmetry): one equilibrium.
   const double length = spec.rod.length.value;
@@ -216,6 +252,7 @@ std::vector<Equilibrium> find_equilibria(const ProblemSpec& spec, const BasinOpt
           options.same_shape * length) {
         groups[a].members.insert(groups[a].members.end(), groups[b].members.begin(), groups[b].members.end());
         groups[a].deflation_finds += groups[b].deflation_finds;
+        groups[a].branch_finds += groups[b].branch_finds;
         groups.erase(groups.begin() + static_cast<std::ptrdiff_t>(b));
       }
   std::sort(groups.begin(), groups.end(), [](const Group& a, const Group& b) {
@@ -232,6 +269,7 @@ std::vector<Equilibrium> find_equilibria(const ProblemSpec& spec, const BasinOpt
       evaluations += starts[i].evaluations;
     }
     e.deflation_finds = groups[id].deflation_finds;
+    e.branch_finds = groups[id].branch_finds;
     e.share = static_cast<double>(e.starts) / static_cast<double>(starts.size());
     e.mean_evaluations = e.starts > 0 ? evaluations / e.starts : 0.0;
     equilibria.push_back(std::move(e));
@@ -318,6 +356,7 @@ void write_equilibria_json(const BasinMap& map, const std::string& path) {
               {"share", e.share},
               {"starts", e.starts},
               {"deflation_finds", e.deflation_finds},
+              {"branch_finds", e.branch_finds},
               {"mean_evaluations", e.mean_evaluations},
               {"residual_norm", number_or_null(e.residual_norm)},
               {"shooting_residual_norm", number_or_null(e.shooting_residual_norm)},

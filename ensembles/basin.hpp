@@ -39,6 +39,11 @@ struct BasinOptions {
   /// roots found so far deflated (SolveOptions::deflated_roots; simplex and ceres stages): the
   /// catalogue of equilibria grows, the basins (first root per start) do not change.
   int deflations = 0;
+  /// After the grid, each equilibrium's branch traced in the rod's length (trace_branch, at the
+  /// working precision) from L down to L / 4; past a fold the branch comes back up, and every
+  /// converged crossing of L on it is an equilibrium too, found where no start's basin lies.
+  /// Serial on rank 0 (the same for any threads or ranks); the basins do not change.
+  bool branches = false;
 };
 
 /// What one start became.
@@ -72,6 +77,7 @@ struct Equilibrium {
   double mean_evaluations = 0;
   int starts = 0;            ///< starts that reached it
   int deflation_finds = 0;   ///< times deflation found it (from starts that reached another)
+  int branch_finds = 0;      ///< crossings of L on the branches of the others (BasinOptions::branches)
   /// The centreline at 65 equally spaced points (problem units), for the gallery.
   std::vector<std::array<double, 3>> centreline;
 };

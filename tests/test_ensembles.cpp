@@ -158,7 +158,7 @@ TEST(Basin, ReadmeTableOfThePapersExampleAtTenTwentyThirty) {
   };
   const Row rows[] = {{"paper_L10.json", 225, 225, 3, -0.25833, -0.37407, true},
                       {"paper_L20.json", 23, 225, 2, -0.26166, 0.37532, true},
-                      {"paper_L30.json", 52, 225, 4, -0.26185, 0.37539, false}};
+                      {"paper_L30.json", 52, 225, 5, -0.26185, 0.37539, true}};
   for (const Row& row : rows) {
     const ProblemSpec spec = io::read_problem_file(std::string(KIRCHHOFF_EXAMPLES) + "/" + row.file);
     BasinOptions options = paper_grid(15, 2);
@@ -167,6 +167,7 @@ TEST(Basin, ReadmeTableOfThePapersExampleAtTenTwentyThirty) {
     EXPECT_EQ(map_basin(spec, options).converged, row.local) << row.file;
     options.solve.stages = SolveOptions{}.stages;  // the default pipeline
     options.deflations = 4;
+    options.branches = true;
     const BasinMap map = map_basin(spec, options);
     EXPECT_EQ(map.converged, row.by_default) << row.file;
     EXPECT_EQ(static_cast<int>(map.equilibria.size()), row.equilibria) << row.file;
@@ -181,6 +182,38 @@ TEST(Basin, ReadmeTableOfThePapersExampleAtTenTwentyThirty) {
     EXPECT_NEAR(shares, 1.0, 1e-12) << row.file;
     EXPECT_EQ(found, row.paper_root_found) << row.file;
   }
+}
+#endif
+
+#ifdef KIRCHHOFF_EXAMPLES
+TEST(Basin, BranchesFindTheThirtyPositiveRootNoStartReaches) {
+  // At L = 30 no start of the 15 x 15 grid (nor deflation) reaches the paper's P > 0 root: its
+  // basin is smaller than 0.003 (README). The branch of the grid's (-0.2522, -0.3717) passes a
+  // fold at L = 9.58 and crosses L = 30 again there. The reference: the 256-bit continuation of
+  // the L = 20 root (README, test_continuation), whose L = 30 row is checked by shooting.
+  const ProblemSpec spec = io::read_problem_file(std::string(KIRCHHOFF_EXAMPLES) + "/paper_L30.json");
+  BasinOptions options = paper_grid(15, 2);
+  options.solve = spec.solver.options;
+  options.branches = true;
+  const BasinMap map = map_basin(spec, options);
+  const Equilibrium* found = nullptr;
+  for (const Equilibrium& e : map.equilibria)
+    if (std::abs(e.unknowns_double[0] - -0.26184824176793819) < 1e-12 &&
+        std::abs(e.unknowns_double[1] - 0.37538525769852756) < 1e-12)
+      found = &e;
+  ASSERT_NE(found, nullptr);
+  EXPECT_EQ(found->starts, 0);
+  EXPECT_EQ(found->share, 0.0);
+  EXPECT_GE(found->branch_finds, 1);
+  EXPECT_TRUE(found->checked_by_shooting) << found->shooting_residual_norm;
+  EXPECT_LT(found->residual_norm, 1e-12);
+  // Without the option the map is the same but for that equilibrium.
+  options.branches = false;
+  const BasinMap without = map_basin(spec, options);
+  EXPECT_EQ(without.equilibria.size() + 1, map.equilibria.size());
+  EXPECT_EQ(without.converged, map.converged);
+  for (const Equilibrium& e : without.equilibria)
+    EXPECT_FALSE(std::abs(e.unknowns_double[1] - 0.37538525769852756) < 1e-6) << e.id;
 }
 #endif
 
@@ -277,6 +310,30 @@ TEST(BasinProgram, WritesTheFilesOfTheContract) {
     EXPECT_TRUE(entry.path().extension() == ".csv" || entry.path().extension() == ".json" ||
                 entry.path().extension() == ".png")
         << entry.path();
+}
+
+TEST(BasinProgram, BranchesAddTheRootsTheirBranchesCrossWithShareZero) {
+  TemporaryFolder folder("kirchhoff-basin-branches");
+  const auto out = folder.path() / "out";
+  const std::string file = std::string(KIRCHHOFF_EXAMPLES) + "/paper_L30.json";
+  ASSERT_EQ(run_program("basin " + file + " --vary M3=-2:2,P=-2:2 --grid 15x15 --branches --out " + out.string(),
+                        folder.path()),
+            0)
+      << read(folder.path() / "stderr");
+  EXPECT_NE(read(folder.path() / "stdout").find("on branches"), std::string::npos);
+  int found_on_branches_only = 0;
+  const nlohmann::json equilibria = nlohmann::json::parse(read(out / "equilibria.json"));
+  for (const auto& e : equilibria["equilibria"]) {
+    ASSERT_TRUE(e.contains("branch_finds"));
+    if (e["starts"].get<int>() == 0) {
+      ++found_on_branches_only;
+      EXPECT_EQ(e["share"].get<double>(), 0.0);
+      EXPECT_GE(e["branch_finds"].get<int>(), 1);
+      EXPECT_NEAR(e["unknowns"]["P"].get<double>(), 0.375385, 1e-6);
+      EXPECT_TRUE(e["checked_by_shooting"].get<bool>());
+    }
+  }
+  EXPECT_EQ(found_on_branches_only, 1);
 }
 
 TEST(BasinProgram, BadOptionsExitTwoNamingTheOption) {

@@ -130,6 +130,7 @@ class LoadedModel {
   static constexpr bool residual_needs_position = false;  ///< end_residual reads M and the frame only
 
   LoadedModel(const RodAtClamp<D>& rod, const End& end, const D& EI, double& /*frame_adjustment*/) {
+    using std::atan2;
     using std::sqrt;
     force_ = end.force / EI;
     moment_ = end.moment / EI;
@@ -142,6 +143,11 @@ class LoadedModel {
     axes_.col(0) = Y.cross(Z);
     axes_.col(1) = Y;
     axes_.col(2) = Z;
+    F_ = F;
+    Mz_ = moment_.dot(Z);
+    z0_ = Z.dot(rod.d3);
+    sin_beta0_ = ny;
+    if (!degenerate_) gamma0_ = atan2(rod.d1.dot(Y), rod.d1.dot(Y.cross(rod.d3)));
   }
   const std::vector<std::string>& unknown_names() const { return End::unknown_names(degenerate_); }
 
@@ -175,21 +181,20 @@ class LoadedModel {
     using std::sqrt;
     PlacedRod<S> placed;
     RodParameters<S>& p = placed.parameters;
-    const Vec3<S> d1 = cast<S>(rod.d1), d2 = cast<S>(rod.d2), d3 = cast<S>(rod.d3);
     placed.axes = axes_.template cast<S>();
-    const Vec3<S> Z = placed.axes.col(2);
-    p.F = sqrt(cast<S>(force_).squaredNorm());
-    p.Mz = cast<S>(moment_).dot(Z);
+    p.F = cast<S>(F_);
+    p.Mz = cast<S>(Mz_);
     if (!degenerate_) {
-      p.z0 = Z.dot(d3);
-      p.sin_beta0 = sqrt(Z.cross(d3).squaredNorm());
+      p.z0 = cast<S>(z0_);
+      p.sin_beta0 = cast<S>(sin_beta0_);
       p.alpha0 = S(0);
-      const Vec3<S> Y = placed.axes.col(1);
-      p.gamma0 = atan2(d1.dot(Y), d1.dot(Y.cross(d3)));
+      p.gamma0 = cast<S>(gamma0_);
       p.M3 = x[0];
       p.P = x[1];
       return placed;
     }
+    const Vec3<S> d1 = cast<S>(rod.d1), d2 = cast<S>(rod.d2), d3 = cast<S>(rod.d3);
+    const Vec3<S> Z = placed.axes.col(2);
     // d3L = +-Z: M3 = +-Mz; the bending kappa1 d1 + kappa2 d2 sets beta'(0) and alpha0 through
     // d3'(0) = kappa x d3 = kappa2 d1 - kappa1 d2 = +-P (cos alpha0, sin alpha0, 0) in XYZ.
     const bool top = Z.dot(d3) > 0;
@@ -218,6 +223,9 @@ class LoadedModel {
  private:
   Vec3<D> force_, moment_;  // scaled
   Mat3<D> axes_;            // the fixed X, Y, Z
+  // What place() reads that the unknowns do not change: |F|, Mz = M_R . Z, and the tilt of d3L,
+  // z0 = Z . d3L, sin(beta0) = |Z x d3L|, gamma0 (not degenerate).
+  D F_, Mz_, z0_, sin_beta0_, gamma0_ = D(0);
   bool degenerate_ = false;
 };
 

@@ -1,5 +1,5 @@
 // `kirchhoff basin FILE --vary U=a:b,V=c:d --grid NxM [--stages LIST] [--threads N]
-//  [--precision BITS] [--resume] --out DIR`: basins of convergence (ensembles/basin.hpp).
+//  [--precision BITS] [--deflate K] [--branches] [--resume] --out DIR`: basins of convergence (ensembles/basin.hpp).
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -27,6 +27,7 @@ struct BasinCommandOptions {
   std::string out;
   bool resume = false;
   int deflate = 0;
+  bool branches = false;
 };
 
 double parse_number(const std::string& text, const std::string& option) { return parse_decimal(text, option).value; }
@@ -76,6 +77,7 @@ int run_basin(const BasinCommandOptions& command) {
   }
   if (command.deflate < 0 || command.deflate > 20) throw InvalidInput("--deflate", "must be from 0 to 20");
   options.deflations = command.deflate;
+  options.branches = command.branches;
   if (command.threads < 0) throw InvalidInput("--threads", "must be >= 0 (0: all cores)");
   options.runner.threads = command.threads;
   options.runner.resume = command.resume;
@@ -100,6 +102,7 @@ int run_basin(const BasinCommandOptions& command) {
       std::cout << map.unknown_names[k] << " = " << e.unknowns_double[k] << "  ";
     std::cout << "share " << 100 * e.share << " %";
     if (e.deflation_finds > 0) std::cout << " (+" << e.deflation_finds << " by deflation)";
+    if (e.branch_finds > 0) std::cout << " (+" << e.branch_finds << " on branches)";
     std::cout << ", energy " << e.energy << ", shooting residual "
               << e.shooting_residual_norm << (e.checked_by_shooting ? "" : " (NOT confirmed by shooting)") << '\n';
   }
@@ -126,6 +129,9 @@ Command add_basin_command(CLI::App& app) {
   command->add_option("--stages", options->stages, "stages of each solve, as simplex,ceres (default: the file's)");
   command->add_option("--deflate", options->deflate,
                       "after each start's solve, look for up to K more roots from it by deflation (default 0)");
+  command->add_flag("--branches", options->branches,
+                    "after the grid, trace each equilibrium's branch in the length down to L/4 and back; "
+                    "the length crossed again on it gives further equilibria");
   command->add_option("--threads", options->threads, "OpenMP threads per rank (default 0: all cores)");
   add_precision_option(*command, options->precision_bits);
   command->add_option("--out", options->out, "output folder")->required();
