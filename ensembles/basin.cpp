@@ -437,6 +437,8 @@ void write_gallery_png(const BasinMap& map, const std::string& path) {
   plot::PlotOptions options;
   options.title = "equilibria found (centrelines)";
   options.x_label = names[u], options.y_label = names[v];
+  // Beside the plot: rods drawn to scale are often narrow, and a legend inside hid their tops.
+  options.legend_outside = true;
   if (curves.empty()) {
     plot::Curve none;
     none.x = {0}, none.y = {0}, none.label = "no equilibrium found";

@@ -16,6 +16,7 @@
 #include <array>
 #include <tuple>
 #include <cstdio>
+#include <cstring>
 #include <functional>
 #include <new>
 #include <memory>
@@ -257,10 +258,46 @@ struct CeresResidual {
   }
 };
 
+/// CeresResidual with its Jacobian by Jets, each point evaluated once. Levenberg-Marquardt asks
+/// for the residual alone at a candidate and, when it takes the step, for the residual and the
+/// Jacobian at that same point: here every point is evaluated in Jets (the value parts are the
+/// residual: the same operations but Jet division's x * (1 / y), within an ulp of x / y), and the
+/// second request is answered from the first. Ceres' counts of evaluations are unchanged.
+template <int kResiduals, int kUnknowns>
+class CeresJetCost final : public ceres::SizedCostFunction<kResiduals, kUnknowns> {
+ public:
+  CeresJetCost(const BoundaryProblem<double>& problem, const SolveOptions& options) : residual_{&problem, &options} {}
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const double* x = parameters[0];
+    if (!cached_ || std::memcmp(x, x_.data(), sizeof x_) != 0) {
+      std::array<Jet, kUnknowns> xj;
+      for (int i = 0; i < kUnknowns; ++i) xj[static_cast<std::size_t>(i)] = Jet(x[i], i);
+      std::memcpy(x_.data(), x, sizeof x_);
+      evaluable_ = residual_(xj.data(), r_.data());
+      cached_ = true;
+    }
+    if (!evaluable_) return false;
+    for (int i = 0; i < kResiduals; ++i) {
+      const Jet& ri = r_[static_cast<std::size_t>(i)];
+      residuals[i] = ri.a;
+      if (jacobians != nullptr && jacobians[0] != nullptr)
+        for (int j = 0; j < kUnknowns; ++j) jacobians[0][i * kUnknowns + j] = ri.v[j];  // row-major
+    }
+    return true;
+  }
+
+ private:
+  using Jet = ceres::Jet<double, kUnknowns>;
+  CeresResidual<kResiduals, kUnknowns> residual_;
+  mutable bool cached_ = false, evaluable_ = false;  // one solve, one thread (num_threads = 1)
+  mutable std::array<double, kUnknowns> x_{};
+  mutable std::array<Jet, kResiduals> r_;
+};
+
 template <int kResiduals, int kUnknowns>
 ceres::CostFunction* make_cost_function(const BoundaryProblem<double>& problem, const SolveOptions& options) {
-  return new ceres::AutoDiffCostFunction<CeresResidual<kResiduals, kUnknowns>, kResiduals, kUnknowns>(
-      new CeresResidual<kResiduals, kUnknowns>{&problem, &options});
+  return new CeresJetCost<kResiduals, kUnknowns>(problem, options);
 }
 
 /// Levenberg-Marquardt on a Ceres problem with the ceres stage's options; the stage's
