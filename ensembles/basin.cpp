@@ -152,8 +152,10 @@ constexpr std::size_t kMostTracedBranches = 64;
 /// BasinOptions::branches: each group's branch in the length, from L to L / 4; every converged
 /// row at exactly L past the start (the requested value, met again after a fold) joins its group
 /// or makes one, traced in turn. A branch that cannot be traced is skipped (the map goes on).
-void add_branch_crossings(const ProblemSpec& spec, const BasinOptions& options,
+/// False when SIGINT stopped it (the branch being traced ends there, and no other is begun).
+bool add_branch_crossings(const ProblemSpec& spec, const BasinOptions& options,
                           const std::vector<std::string>& names, std::vector<Group>& groups) {
+  const InterruptScope interrupt;  // trace_branch's own scope ends one branch; this one, the rest
   BranchOptions branch;
   branch.parameter = parse_branch_parameter("length");
   branch.to = Decimal(spec.rod.length.value / 4);
@@ -162,6 +164,7 @@ void add_branch_crossings(const ProblemSpec& spec, const BasinOptions& options,
   branch.solve = options.solve;
   branch.solve.stages = {Stage::Polish};  // the start is a root already
   for (std::size_t i = 0; i < groups.size() && i < kMostTracedBranches; ++i) {
+    if (interrupt.requested()) return false;
     ProblemSpec from = spec;
     from.start.clear();
     for (std::size_t k = 0; k < names.size(); ++k)
@@ -173,8 +176,10 @@ void add_branch_crossings(const ProblemSpec& spec, const BasinOptions& options,
     } catch (const std::exception&) {
       continue;
     }
+    if (interrupt.requested()) return false;  // the branch was cut short: its crossings are not all there
     for (const std::vector<std::string>& x : crossings) ++group_of(groups, x, options.same_unknowns).branch_finds;
   }
+  return true;
 }
 
 }  // namespace
@@ -229,9 +234,10 @@ Equilibrium describe_equilibrium(const ProblemSpec& spec, const BasinOptions& op
 
 namespace {
 
-/// Groups the converged starts into equilibria with ids in lexicographic order of the unknowns.
+/// Groups the converged starts into equilibria with ids in lexicographic order of the unknowns;
+/// branches_complete false when SIGINT stopped the branches (BasinOptions::branches).
 std::vector<Equilibrium> find_equilibria(const ProblemSpec& spec, const BasinOptions& options,
-                                         std::vector<BasinStart>& starts) {
+                                         std::vector<BasinStart>& starts, bool& branches_complete) {
   std::vector<Group> groups;
   for (std::size_t i = 0; i < starts.size(); ++i) {
     const BasinStart& s = starts[i];
@@ -242,7 +248,12 @@ std::vector<Equilibrium> find_equilibria(const ProblemSpec& spec, const BasinOpt
   }
   for (const BasinStart& s : starts)
     for (const std::vector<std::string>& root : s.deflated_roots) ++group_of(groups, root, options.same_unknowns).deflation_finds;
-  if (options.branches) add_branch_crossings(spec, options, BoundaryProblem<double>(spec).unknown_names(), groups);
+  if (options.branches) {  // not after an interrupted grid: Ctrl-C there means stop now
+    const bool grid_complete =
+        std::none_of(starts.begin(), starts.end(), [](const BasinStart& s) { return s.state == TaskState::NotRun; });
+    branches_complete =
+        grid_complete && add_branch_crossings(spec, options, BoundaryProblem<double>(spec).unknown_names(), groups);
+  }
   for (Group& g : groups) g.equilibrium = describe_equilibrium(spec, options, g.unknowns);
   // The same shape reached with other unknowns (a family, a symmetry): one equilibrium.
   const double length = spec.rod.length.value;
@@ -313,7 +324,7 @@ BasinMap map_basin(const ProblemSpec& spec, const BasinOptions& options) {
     if (record.state == TaskState::Failed) ++map.failed_tasks;
     if (record.state == TaskState::NotRun) ++map.not_run;
   }
-  map.equilibria = find_equilibria(spec, options, map.starts);
+  map.equilibria = find_equilibria(spec, options, map.starts, map.branches_complete);
   for (const BasinStart& s : map.starts) map.converged += s.equilibrium >= 0 ? 1 : 0;
   map.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return map;

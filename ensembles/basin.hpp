@@ -91,6 +91,9 @@ struct BasinMap {
   int converged = 0;
   int failed_tasks = 0;  ///< tasks that threw (recorded, never stopping the others)
   int not_run = 0;       ///< tasks not started (interrupted run)
+  /// BasinOptions::branches: false when SIGINT stopped the tracing of branches part-way (the
+  /// equilibria then lack what the rest would have found; --resume traces them all again).
+  bool branches_complete = true;
   double seconds = 0;
 };
 

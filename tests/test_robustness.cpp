@@ -88,7 +88,7 @@ struct Tally {
 
 /// The seed of the README's table; kHoldoutSeed draws problems no stage was tried on before it was built.
 constexpr std::uint64_t kTableSeed = 20261216, kHoldoutSeed = 20261217;
-/// Solved of the holdout's 160 by the default pipeline (README, "Basins and robustness"; 157 without restarts).
+/// Solved of the holdout's 160 by the default pipeline (README, "Basins and robustness"; 156 without restarts).
 constexpr double kHoldoutDefaultSolved = 160;
 
 /// Solves kRodsPerKind random problems of each kind (the same ones for every call with the same
@@ -150,11 +150,11 @@ TEST(Robustness, RandomProblemsOfEveryKindFromTheDefaultStart) {
   const double homotopy = report("simplex, ceres, continuation",
                                  run_random_problems({Stage::Simplex, Stage::Ceres, Stage::Continuation}));
   const double best = report("default (+ restarts)", run_random_problems(SolveOptions{}.stages));
-  // The README's figures: 140 of 160 (87.5 %) by the local stages, 154 of 160 (96.2 %) with the
+  // The README's figures: 140 of 160 (87.5 %) by the local stages, 155 of 160 (96.9 %) with the
   // continuation stage, 160 of 160 by the default pipeline (restarts last); a later stage never
   // solves fewer.
   EXPECT_GE(local, 140.0 / 160 - 1e-12);
-  EXPECT_GE(homotopy, 154.0 / 160 - 1e-12);
+  EXPECT_GE(homotopy, 155.0 / 160 - 1e-12);
   EXPECT_GE(best, 160.0 / 160 - 1e-12);
   EXPECT_GE(homotopy, local);
   EXPECT_GE(best, homotopy);
@@ -167,6 +167,7 @@ TEST(Robustness, RandomProblemsOfAnotherSeedFromTheDefaultStart) {
                                  run_random_problems({Stage::Simplex, Stage::Ceres, Stage::Continuation}, kHoldoutSeed));
   const double best = report("holdout: default (+ restarts)", run_random_problems(SolveOptions{}.stages, kHoldoutSeed));
   EXPECT_GE(best, kHoldoutDefaultSolved / 160 - 1e-12);
+  EXPECT_GE(homotopy, 156.0 / 160 - 1e-12);  // the README's holdout row
   EXPECT_GE(best, homotopy);
 }
 
@@ -174,20 +175,25 @@ TEST(Robustness, RandomProblemsOfAnotherSeedFromTheDefaultStart) {
 // it without restarts. 3 min of CPU, so run by hand:
 //   build/tests/test_robustness --gtest_also_run_disabled_tests --gtest_filter='*FourThousand*'
 TEST(Robustness, DISABLED_FourThousandProblemsOfTwentyFiveSeeds) {
-  const auto solved_over_seeds = [](const std::vector<Stage>& stages) {
+  const auto solved_over_seeds = [](const std::vector<Stage>& stages, const char* name) {
     int solved = 0;
+    std::map<ProblemKind, int> unsolved;
     for (std::uint64_t seed = 1; seed <= 25; ++seed)
       for (const auto& [kind, t] : run_random_problems(stages, seed)) {
         solved += t.solved;
+        unsolved[kind] += t.posed - t.solved;
         EXPECT_EQ(t.false_successes, 0) << "seed " << seed << " " << to_string(kind);
       }
+    for (const auto& [kind, n] : unsolved) std::printf("%s: %s unsolved %d\n", name, to_string(kind).c_str(), n);
     return solved;
   };
-  const int with_restarts = solved_over_seeds(SolveOptions{}.stages);
-  const int without = solved_over_seeds({Stage::Simplex, Stage::Ceres, Stage::Continuation});
+  const int with_restarts = solved_over_seeds(SolveOptions{}.stages, "default");
+  const int without = solved_over_seeds({Stage::Simplex, Stage::Ceres, Stage::Continuation}, "without restarts");
   std::printf("4000 problems: default %d, without restarts %d\n", with_restarts, without);
-  EXPECT_EQ(with_restarts, 3997);
-  EXPECT_EQ(without, 3851);  // 3856 before the P = 0 Jacobian fix of 2026-12-18
+  // 3997 and 3851 before the ceres stage's one evaluation per point (2026-12-18); 3856 without
+  // restarts before the P = 0 Jacobian fix.
+  EXPECT_EQ(with_restarts, 3999);
+  EXPECT_EQ(without, 3847);
 }
 
 // The restarts stage: deterministic (the same starts, the same answer), a no-op at a root, and
@@ -250,7 +256,7 @@ TEST(Robustness, RandomProblemsWithMultipleShooting) {
   const double full = report("default + m-shooting", run_random_problems({Stage::Simplex, Stage::Ceres,
                                                                           Stage::MultipleShooting, Stage::Continuation}));
   EXPECT_GE(local, 142.0 / 160 - 1e-12);
-  EXPECT_GE(full, 154.0 / 160 - 1e-12);
+  EXPECT_GE(full, 155.0 / 160 - 1e-12);
 }
 
 }  // namespace

@@ -111,6 +111,11 @@ int run_basin(const BasinCommandOptions& command) {
     std::cout << "  interrupted: " << map.not_run << " starts not run; run again with --resume to finish\n";
     return kExitNotConverged;
   }
+  if (!map.branches_complete) {
+    std::cout << "  interrupted while tracing branches: the equilibria lack what the rest would find; "
+                 "run again with --resume to trace them all\n";
+    return kExitNotConverged;
+  }
   // Complete: the journal has done its job.
   ensembles::remove_journal(options.runner.journal);
   std::cout << "  wrote " << command.out << "/{starts.csv, equilibria.json, basin.png, gallery.png}\n";
