@@ -155,10 +155,12 @@ TEST(Basin, ReadmeTableOfThePapersExampleAtTenTwentyThirty) {
     int local, by_default, equilibria;
     double paper_M3, paper_P;  // the paper's root (README), NaN: not asserted
     bool paper_root_found;
+    // How the README says the paper's root is found: from starts (its basin), by deflation, on a branch.
+    bool from_starts, by_deflation, on_branch;
   };
-  const Row rows[] = {{"paper_L10.json", 225, 225, 3, -0.25833, -0.37407, true},
-                      {"paper_L20.json", 23, 225, 2, -0.26166, 0.37532, true},
-                      {"paper_L30.json", 52, 225, 5, -0.26185, 0.37539, true}};
+  const Row rows[] = {{"paper_L10.json", 225, 225, 3, -0.25833, -0.37407, true, true, true, false},
+                      {"paper_L20.json", 23, 225, 2, -0.26166, 0.37532, true, false, true, true},
+                      {"paper_L30.json", 52, 225, 5, -0.26185, 0.37539, true, false, false, true}};
   for (const Row& row : rows) {
     const ProblemSpec spec = io::read_problem_file(std::string(KIRCHHOFF_EXAMPLES) + "/" + row.file);
     BasinOptions options = paper_grid(15, 2);
@@ -176,8 +178,12 @@ TEST(Basin, ReadmeTableOfThePapersExampleAtTenTwentyThirty) {
     for (const Equilibrium& e : map.equilibria) {
       shares += e.share;
       EXPECT_TRUE(e.checked_by_shooting) << row.file << " #" << e.id;
-      found = found || (std::abs(e.unknowns_double[0] - row.paper_M3) < 1e-4 &&
-                        std::abs(e.unknowns_double[1] - row.paper_P) < 1e-4);
+      if (std::abs(e.unknowns_double[0] - row.paper_M3) < 1e-4 && std::abs(e.unknowns_double[1] - row.paper_P) < 1e-4) {
+        found = true;
+        EXPECT_EQ(e.starts > 0, row.from_starts) << row.file;
+        EXPECT_EQ(e.deflation_finds > 0, row.by_deflation) << row.file;
+        EXPECT_EQ(e.branch_finds > 0, row.on_branch) << row.file;
+      }
     }
     EXPECT_NEAR(shares, 1.0, 1e-12) << row.file;
     EXPECT_EQ(found, row.paper_root_found) << row.file;
