@@ -11,7 +11,9 @@
 #      the random-problem studies (Robustness.*, the multiple-shooting README comparison: hundreds
 #      of solves with ceres::Jet residuals each; even at -O2, where the instrumentation keeps Eigen's
 #      evaluators out of line, Robustness.* ran > 12 min of CPU each against 3 to 7 s at -O3);
-#      their stages are each run under the sanitizers by their own tests;
+#      their stages are each run under the sanitizers by their own tests, and the studies
+#      themselves on a sample (the first 8 problems of each kind, KIRCHHOFF_ROBUSTNESS_SAMPLE: every
+#      stage runs on it, and every answer is re-checked by shooting);
 #      the two tests that start 2 MPI ranks run last, with slow unwinding and OpenMPI's modules
 #      kept loaded, so that OpenMPI's own leaks carry frames lsan.supp can name;
 #   3. valgrind (memcheck) on `kirchhoff paper` from build/ (built here when missing);
@@ -44,6 +46,14 @@ echo "== 2. the test suite under ASan + UBSan"
 mpi_tests='^(BasinProgram\.TwoMpiRanksGiveTheMapOfOne|scene_mpi)$'
 studies='^(Robustness\..*|MultipleShooting\.ReadmeComparisonWithCeresAloneOnTheBasinGrid)$'
 ctest --test-dir build-san --output-on-failure -j"$jobs" -LE '^package$' -E "$mpi_tests|$studies"
+echo "-- the random-problem studies (Robustness.*) on the first 8 problems of each kind ($(elapsed))"
+sample_log=build-san/robustness_sample.log
+if ! KIRCHHOFF_ROBUSTNESS_SAMPLE=8 build-san/tests/test_robustness > "$sample_log" 2>&1; then
+  tail -n 80 "$sample_log"
+  echo "test_robustness (sample): a failure or a sanitizer report under the sanitizers"
+  exit 1
+fi
+grep -E 'all kinds|PASSED' "$sample_log"
 # OpenMPI unloads its MCA components at MPI_Finalize and is built without frame pointers: its
 # leaks' stacks would be one frame of an unknown module, which no suppression can name.
 ASAN_OPTIONS="$ASAN_OPTIONS:fast_unwind_on_malloc=0" OMPI_MCA_mca_base_component_disable_dlclose=1 \

@@ -86,12 +86,23 @@ struct Tally {
   int posed = 0, solved = 0, false_successes = 0;
 };
 
+/// Problems per kind: 40 (the README's tables), or the first KIRCHHOFF_ROBUSTNESS_SAMPLE (1 to 40)
+/// of them. scripts/check-reliability.sh runs a sample under the sanitizers, where the whole
+/// study takes more than 12 min a test; a sample checks every answer by shooting (no false
+/// success) but not the README's shares.
+int rods_per_kind() {
+  const char* sample = std::getenv("KIRCHHOFF_ROBUSTNESS_SAMPLE");
+  const int n = sample == nullptr ? 40 : std::atoi(sample);
+  return n >= 1 && n <= 40 ? n : 40;
+}
+bool whole_study() { return rods_per_kind() == 40; }
+
 /// The seed of the README's table; kHoldoutSeed draws problems no stage was tried on before it was built.
 constexpr std::uint64_t kTableSeed = 20261216, kHoldoutSeed = 20261217;
 /// Solved of the holdout's 160 by the default pipeline (README, "Basins and robustness"; 156 without restarts).
 constexpr double kHoldoutDefaultSolved = 160;
 
-/// Solves kRodsPerKind random problems of each kind (the same ones for every call with the same
+/// Solves rods_per_kind() random problems of each kind (the same ones for every call with the same
 /// seed) with `stages`.
 std::map<ProblemKind, Tally> run_random_problems(const std::vector<Stage>& stages, std::uint64_t seed = kTableSeed) {
   std::mt19937_64 random(seed);
@@ -99,11 +110,11 @@ std::map<ProblemKind, Tally> run_random_problems(const std::vector<Stage>& stage
   options.stages = stages;
   options.tolerance = 1e-10;
   std::map<ProblemKind, Tally> tally;
-  constexpr int kRodsPerKind = 40;
+  const int rods = rods_per_kind();
   for (ProblemKind kind : {ProblemKind::ClampedLoaded, ProblemKind::ClampedPosition, ProblemKind::ClampedPinned,
                            ProblemKind::ClampedClamped}) {
     Tally& t = tally[kind];
-    while (t.posed < kRodsPerKind) {
+    while (t.posed < rods) {
       const std::optional<ProblemSpec> spec = pose(random_rod(random), kind);
       if (!spec) continue;
       ++t.posed;
@@ -153,9 +164,11 @@ TEST(Robustness, RandomProblemsOfEveryKindFromTheDefaultStart) {
   // The README's figures: 140 of 160 (87.5 %) by the local stages, 155 of 160 (96.9 %) with the
   // continuation stage, 160 of 160 by the default pipeline (restarts last); a later stage never
   // solves fewer.
-  EXPECT_GE(local, 140.0 / 160 - 1e-12);
-  EXPECT_GE(homotopy, 155.0 / 160 - 1e-12);
-  EXPECT_GE(best, 160.0 / 160 - 1e-12);
+  if (whole_study()) {
+    EXPECT_GE(local, 140.0 / 160 - 1e-12);
+    EXPECT_GE(homotopy, 155.0 / 160 - 1e-12);
+    EXPECT_GE(best, 160.0 / 160 - 1e-12);
+  }
   EXPECT_GE(homotopy, local);
   EXPECT_GE(best, homotopy);
 }
@@ -166,8 +179,10 @@ TEST(Robustness, RandomProblemsOfAnotherSeedFromTheDefaultStart) {
   const double homotopy = report("holdout: simplex, ceres, continuation",
                                  run_random_problems({Stage::Simplex, Stage::Ceres, Stage::Continuation}, kHoldoutSeed));
   const double best = report("holdout: default (+ restarts)", run_random_problems(SolveOptions{}.stages, kHoldoutSeed));
-  EXPECT_GE(best, kHoldoutDefaultSolved / 160 - 1e-12);
-  EXPECT_GE(homotopy, 156.0 / 160 - 1e-12);  // the README's holdout row
+  if (whole_study()) {
+    EXPECT_GE(best, kHoldoutDefaultSolved / 160 - 1e-12);
+    EXPECT_GE(homotopy, 156.0 / 160 - 1e-12);  // the README's holdout row
+  }
   EXPECT_GE(best, homotopy);
 }
 
@@ -248,15 +263,17 @@ TEST(Robustness, RestartsAreDeterministicAndOnlyRunAwayFromARoot) {
 
 // The multiple-shooting stage (2 segments, its default) on the same problems: after the local
 // stages it solves 2 more than they do (142 of 160); before the continuation stage of the default
-// pipeline it adds none (154 of 160, as the default alone), so the default stays without it
+// pipeline it adds none (155 of 160, as simplex, ceres, continuation alone), so the default stays without it
 // (README, "Multiple shooting"). Zero false successes either way.
 TEST(Robustness, RandomProblemsWithMultipleShooting) {
   const double local = report("simplex, ceres, m-shooting",
                               run_random_problems({Stage::Simplex, Stage::Ceres, Stage::MultipleShooting}));
   const double full = report("default + m-shooting", run_random_problems({Stage::Simplex, Stage::Ceres,
                                                                           Stage::MultipleShooting, Stage::Continuation}));
-  EXPECT_GE(local, 142.0 / 160 - 1e-12);
-  EXPECT_GE(full, 155.0 / 160 - 1e-12);
+  if (whole_study()) {
+    EXPECT_GE(local, 142.0 / 160 - 1e-12);
+    EXPECT_GE(full, 155.0 / 160 - 1e-12);
+  }
 }
 
 }  // namespace
