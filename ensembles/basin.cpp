@@ -155,7 +155,7 @@ constexpr std::size_t kMostTracedBranches = 64;
 /// False when SIGINT stopped it (the branch being traced ends there, and no other is begun).
 bool add_branch_crossings(const ProblemSpec& spec, const BasinOptions& options,
                           const std::vector<std::string>& names, std::vector<Group>& groups) {
-  const InterruptScope interrupt;  // trace_branch's own scope ends one branch; this one, the rest
+  const InterruptScope interrupt;  // inside map_basin's: a SIGINT since the grid or in a branch ends it
   BranchOptions branch;
   branch.parameter = parse_branch_parameter("length");
   branch.to = Decimal(spec.rod.length.value / 4);
@@ -310,6 +310,9 @@ void validate_basin(const ProblemSpec& spec, const BasinOptions& options) {
 
 BasinMap map_basin(const ProblemSpec& spec, const BasinOptions& options) {
   validate_basin(spec, options);
+  // One scope over the grid and the branches: a SIGINT between them (or in either) stops the map
+  // at the next start or branch, never kills it.
+  const InterruptScope interrupt;
   const auto t0 = std::chrono::steady_clock::now();
   BasinMap map;
   map.axes = options.axes;

@@ -30,14 +30,19 @@ bool g_mpi_active = false;
 /// Set by SIGINT while an InterruptScope lives; tasks not yet started are then skipped.
 volatile std::sig_atomic_t g_interrupted = 0;
 extern "C" void on_interrupt(int) { g_interrupted = 1; }
+int g_interrupt_scopes = 0;  ///< InterruptScopes alive (made and ended on the main thread only)
 
 }  // namespace
 
 InterruptScope::InterruptScope() {
+  if (g_interrupt_scopes++ > 0) return;  // nested: the outermost one catches and keeps the signal
   g_interrupted = 0;
   previous_ = std::signal(SIGINT, on_interrupt);
 }
-InterruptScope::~InterruptScope() { std::signal(SIGINT, previous_ == SIG_ERR ? SIG_DFL : previous_); }
+InterruptScope::~InterruptScope() {
+  if (--g_interrupt_scopes > 0) return;
+  std::signal(SIGINT, previous_ == SIG_ERR ? SIG_DFL : previous_);
+}
 bool InterruptScope::requested() const { return g_interrupted != 0; }
 
 namespace {

@@ -54,7 +54,9 @@ using Task = std::function<std::string(std::size_t index)>;
 std::vector<TaskRecord> run(std::size_t n, const Task& task, const RunnerOptions& options);
 
 /// SIGINT (Ctrl-C) caught while it lives (the previous handler restored after): a long job polls
-/// requested() and stops cleanly, writing what it has. One at a time.
+/// requested() and stops cleanly, writing what it has. Scopes nest (made on the main thread
+/// only): the outermost installs the handler, and a SIGINT caught anywhere inside it is seen by
+/// every scope until the outermost ends, so a job of several phases stops at the next phase.
 class InterruptScope {
  public:
   InterruptScope();
@@ -64,7 +66,7 @@ class InterruptScope {
   bool requested() const;  ///< true once SIGINT arrived
 
  private:
-  void (*previous_)(int);
+  void (*previous_)(int) = nullptr;  ///< the outermost scope's
 };
 
 /// Removes every rank's file of `journal` (once the outputs it served are complete).

@@ -359,10 +359,20 @@ TEST(BasinProgram, BadOptionsExitTwoNamingTheOption) {
   EXPECT_NE(read(folder.path() / "stderr").find("--out"), std::string::npos);
 }
 
+/// The size in bytes and the complete records (lines) of a journal file; 0 where it is missing.
+std::pair<std::uintmax_t, std::size_t> journal_extent(const std::filesystem::path& journal) {
+  std::error_code error;
+  if (!std::filesystem::exists(journal, error)) return {0, 0};
+  const std::string text = read(journal);
+  return {text.size(), static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'))};
+}
+
 /// Runs `kirchhoff arguments` (output into `log`) and sends it `signal_number` once its journal
-/// `journal` holds a few starts (> 2000 bytes); returns its wait status.
+/// `journal` holds more than `bytes` bytes and at least `records` records (at most 15 s of
+/// waiting); returns its wait status.
 int signal_once_journalled(const std::string& arguments, const std::filesystem::path& journal,
-                           const std::string& log, int signal_number) {
+                           const std::string& log, int signal_number, std::uintmax_t bytes = 2000,
+                           std::size_t records = 0) {
   const std::string command = std::string("exec '") + KIRCHHOFF_PROGRAM + "' " + arguments + " >" + log + " 2>&1";
   const pid_t child = fork();
   if (child < 0) return -1;
@@ -371,8 +381,8 @@ int signal_once_journalled(const std::string& arguments, const std::filesystem::
     _exit(127);
   }
   for (int wait = 0; wait < 3000; ++wait) {
-    std::error_code error;
-    if (std::filesystem::exists(journal, error) && std::filesystem::file_size(journal, error) > 2000) break;
+    const auto [size, lines] = journal_extent(journal);
+    if (size > bytes && lines >= records) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   kill(child, signal_number);
@@ -467,6 +477,40 @@ TEST(BasinProgram, InterruptedBySigintWritesWhatIsDoneAndResumes) {
   EXPECT_TRUE(std::filesystem::exists(journal));
   ASSERT_EQ(run_program(map + " --resume --out " + cut.string(), folder.path()), 0) << read(folder.path() / "stderr");
   EXPECT_EQ(starts_without_seconds(cut / "starts.csv"), starts_without_seconds(whole / "starts.csv"));
+}
+
+// SIGINT after the grid, while the branches are traced (--branches): no branch is begun after
+// it, the map is written with what the grid found (exit 1, the journal kept: the program says
+// so), and --resume, which has no start left to run, traces them all: the uninterrupted map.
+TEST(BasinProgram, InterruptedWhileTracingBranchesResumesToTheWholeMap) {
+  TemporaryFolder folder("kirchhoff-basin-sigint-branches");
+  const std::string map = "basin " + std::string(KIRCHHOFF_EXAMPLES) +
+                          "/paper_L30.json --vary M3=-2:2,P=-2:2 --grid 12x12 --branches --threads 2";
+  const auto whole = folder.path() / "whole", cut = folder.path() / "cut";
+  ASSERT_EQ(run_program(map + " --out " + whole.string(), folder.path()), 0) << read(folder.path() / "stdout");
+  const auto journal = cut / "starts.journal.rank0";
+  const int status = signal_once_journalled(map + " --out " + cut.string(), journal,
+                                            "'" + (folder.path() / "interrupted.out").string() + "'", SIGINT, 0, 144);
+  const std::string said = read(folder.path() / "interrupted.out");
+  ASSERT_TRUE(WIFEXITED(status)) << "not a clean exit on SIGINT: " << said;
+  if (said.find("interrupted while tracing branches") == std::string::npos)
+    GTEST_SKIP() << "the branches were traced before SIGINT: " << said;
+  EXPECT_EQ(WEXITSTATUS(status), 1) << said;
+  EXPECT_EQ(said.find("interrupted: "), std::string::npos) << "the grid was complete: " << said;
+  // Every start written, none `not-run` (the ids of their equilibria may differ: fewer are known).
+  const std::string csv = read(cut / "starts.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 145);
+  EXPECT_EQ(csv.find(",not-run,"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(journal));
+  nlohmann::json a = nlohmann::json::parse(read(whole / "equilibria.json"));
+  nlohmann::json b = nlohmann::json::parse(read(cut / "equilibria.json"));
+  EXPECT_LE(b["equilibria"].size(), a["equilibria"].size());
+  ASSERT_EQ(run_program(map + " --resume --out " + cut.string(), folder.path()), 0) << read(folder.path() / "stdout");
+  EXPECT_FALSE(std::filesystem::exists(journal));
+  EXPECT_EQ(starts_without_seconds(cut / "starts.csv"), starts_without_seconds(whole / "starts.csv"));
+  b = nlohmann::json::parse(read(cut / "equilibria.json"));
+  a.erase("seconds"), b.erase("seconds");
+  EXPECT_EQ(a, b);
 }
 
 #ifdef KIRCHHOFF_MPIEXEC
