@@ -17,15 +17,19 @@
 #      the two tests that start 2 MPI ranks run last, with slow unwinding and OpenMPI's modules
 #      kept loaded, so that OpenMPI's own leaks carry frames lsan.supp can name;
 #   3. valgrind (memcheck) on `kirchhoff paper` from build/ (built here when missing);
-#   4. each fuzz target FUZZ_SECONDS (60) from the seed corpus of tests/fuzz/make_seeds.py and
-#      the findings of tests/fuzz/regressions/ (FUZZ_SECONDS=0: those replayed once, as CI does).
+#   4. each fuzz target: the seed corpus of tests/fuzz/make_seeds.py and the findings of
+#      tests/fuzz/regressions/ replayed, then FUZZ_SECONDS (60) of fuzzing from FUZZ_SEED (1: every
+#      run mutates in the same order, so CI's run explores what the by-hand runs of that seed did;
+#      0: libFuzzer picks a seed, for runs by hand); FUZZ_SECONDS=0: the replay alone.
 # Fails on any test failure, sanitizer report, valgrind error or fuzzer crash or timeout (the input
-# is left in build-san/fuzz/artifacts/). Usage: scripts/check-reliability.sh (JOBS=2, FUZZ_SECONDS=60)
+# is left in build-san/fuzz/artifacts/). Usage: scripts/check-reliability.sh (JOBS=2, FUZZ_SECONDS=60,
+# FUZZ_SEED=1)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source_dir=$PWD
 jobs=${JOBS:-2}
 fuzz_seconds=${FUZZ_SECONDS:-60}
+fuzz_seed=${FUZZ_SEED:-1}
 started=$(date +%s)
 elapsed() { echo "$(( $(date +%s) - started )) s"; }
 
@@ -76,15 +80,16 @@ grep -E "ERROR SUMMARY|definitely lost" "$valgrind_out/memcheck.log" | sed 's/^=
 echo "-- valgrind clean: kirchhoff paper in $(( $(date +%s) - valgrind_started )) s under memcheck"
 rm -rf "$valgrind_out"
 
-# FUZZ_SECONDS=0 (what CI runs): no fuzzing, each target replays its seeds and its findings
-# (tests/fuzz/regressions/<target>) once under the sanitizers, which is deterministic. A timed
-# run explores new inputs and may find a new defect at any run (its first CI trial did, fixed).
+# Each target first replays its seeds and its findings (tests/fuzz/regressions/<target>), then
+# mutates them for FUZZ_SECONDS. A fixed FUZZ_SEED makes the mutations the same from run to run up
+# to where coverage (timing-free here, but not bit-reproducible: README) makes them part; the
+# by-hand runs of the same seed, several times longer, ran clean before this landed (README).
 if [ "$fuzz_seconds" -gt 0 ]; then
-  budget=(-max_total_time="$fuzz_seconds"); what="in ${fuzz_seconds} s"
+  budget=(-max_total_time="$fuzz_seconds" -seed="$fuzz_seed" -reload=0); what="in ${fuzz_seconds} s (seed ${fuzz_seed})"
 else
   budget=(-runs=0); what="(seeds and findings replayed once)"
 fi
-echo "== 4. libFuzzer targets: ${fuzz_seconds} s each (0: replay)"
+echo "== 4. libFuzzer targets: the seeds and findings replayed, then ${fuzz_seconds} s of fuzzing each (seed ${fuzz_seed})"
 fuzz_dir=build-san/fuzz
 rm -rf "$fuzz_dir"
 python3 tests/fuzz/make_seeds.py . "$fuzz_dir/seeds"
@@ -96,9 +101,14 @@ for target in reader closed_form solve; do
     find "tests/fuzz/regressions/$target" -type f ! -name 'README*' -exec cp {} "$fuzz_dir/regressions/$target/" \;
   fi
   log="$fuzz_dir/fuzz_$target.log"
-  # -timeout: one input running 60 s (wall, on a loaded machine) is a hang (a finding); -rss_limit_mb: 4 GB a finding.
+  # -timeout: one input running this long (wall, on a loaded machine) is a hang (a finding):
+  # 60 s, but 600 s for solve, whose short solve is up to 5 stages x 16 evaluations, each a Jet
+  # Taylor integration of up to ~1 s at -O3 under the step cap (~100 s in this build); there the
+  # target itself checks the work, in evaluations per stage. -rss_limit_mb: 4 GB a finding.
+  timeout_seconds=60
+  [ "$target" = solve ] && timeout_seconds=600
   if ! "build-san/tests/fuzz/fuzz_$target" "$fuzz_dir/corpus/$target" "$fuzz_dir/seeds/$target" \
-       "$fuzz_dir/regressions/$target" "${budget[@]}" -timeout=60 -rss_limit_mb=4096 -print_final_stats=1 \
+       "$fuzz_dir/regressions/$target" "${budget[@]}" -timeout="$timeout_seconds" -rss_limit_mb=4096 -print_final_stats=1 \
        -artifact_prefix="$fuzz_dir/artifacts/$target-" > "$log" 2>&1; then
     tail -n 80 "$log"
     echo "fuzz_$target: crash or timeout (input in $fuzz_dir/artifacts/)"

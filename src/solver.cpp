@@ -98,6 +98,7 @@ void SolveOptions::validate() const {
   require(c.min_step > 0 && c.min_step <= c.initial_step && c.initial_step <= c.max_step && c.max_step <= 1,
           "continuation.initial_step", "needs 0 < min_step <= initial_step <= max_step <= 1");
   require(c.max_steps >= 1, "continuation.max_steps", "must be >= 1");
+  require(c.max_evaluations >= 1, "continuation.max_evaluations", "must be >= 1");
   positive(deflation_shift, "deflation_shift");
   for (std::size_t i = 0; i < deflated_roots.size(); ++i)
     for (double v : deflated_roots[i])
@@ -404,13 +405,19 @@ Problem<double> homotopy_problem(const Problem<double>& given, Homotopy homotopy
       p.right);
 }
 
+/// Evaluations one corrector of the homotopy may take at most (of what is left of the stage's).
+constexpr int kCorrectorEvaluations = 200;
+
 /// Levenberg-Marquardt at one point of the homotopy: the result and whether |r| <= tolerance.
+/// `evaluations` counts the stage's; the corrector takes at most what is left of
+/// continuation.max_evaluations (the caller begins none when nothing is).
 std::pair<std::vector<double>, bool> correct(const Problem<double>& at, const std::vector<double>& x,
                                              const SolveOptions& options, double tolerance, int& evaluations) {
   const BoundaryProblem<double> problem(at);
   SolveOptions corrector = options;
   corrector.deflated_roots.clear();  // the homotopy tracks its own branch
-  corrector.max_evaluations = 200;
+  corrector.max_evaluations =
+      std::clamp(options.continuation.max_evaluations - evaluations, 1, kCorrectorEvaluations);
   StageSummary sub;
   std::vector<double> y = ceres_refine(problem, x, corrector, sub);
   evaluations += sub.evaluations;
@@ -419,6 +426,10 @@ std::pair<std::vector<double>, bool> correct(const Problem<double>& at, const st
                   std::sqrt(2 * detail::half_squared_norm(r)) <= tolerance;
   return {std::move(y), ok};
 }
+
+/// HomotopyRun::failure where a budget stopped the homotopy.
+constexpr const char* kMaximumSteps = "maximum steps";
+constexpr const char* kMaximumEvaluations = "maximum evaluations";
 
 /// Where one homotopy got to: t reached (1: the given problem, with `unknowns` its root), steps.
 struct HomotopyRun {
@@ -429,7 +440,8 @@ struct HomotopyRun {
 };
 
 /// Follows `homotopy` from its easy end to the given problem: secant predictor, Levenberg-
-/// Marquardt corrector, step control, a guard against jumping to another branch.
+/// Marquardt corrector, step control, a guard against jumping to another branch. Stops (failure
+/// kMaximumEvaluations) once `evaluations` reaches continuation.max_evaluations, the stage's budget.
 HomotopyRun follow_homotopy(const BoundaryProblem<double>& problem, const std::vector<double>& x, Homotopy homotopy,
                             const SolveOptions& options, int& evaluations) {
   const ContinuationOptions& o = options.continuation;
@@ -451,6 +463,8 @@ HomotopyRun follow_homotopy(const BoundaryProblem<double>& problem, const std::v
       SolveOptions local = options;
       local.stages = {Stage::Simplex, Stage::Ceres};
       local.tolerance = corrector_tolerance;
+      // Each of its two stages: max_evaluations, or half of what is left of the stage's budget.
+      local.max_evaluations = std::min(options.max_evaluations, std::max(1, (o.max_evaluations - evaluations) / 2));
       local.deflated_roots.clear();
       const SolveSummary<double> s = solve<double>(short_rod, short_rod, short_rod.start(), local);
       for (const StageSummary& st : s.stages) evaluations += st.evaluations;
@@ -464,7 +478,7 @@ HomotopyRun follow_homotopy(const BoundaryProblem<double>& problem, const std::v
   }
   std::vector<double> previous;
   double t_previous = t, step = o.initial_step;
-  while (t < 1 && run.steps < o.max_steps && step >= o.min_step) {
+  while (t < 1 && run.steps < o.max_steps && step >= o.min_step && evaluations < o.max_evaluations) {
     ++run.steps;
     const double t_next = std::min(1.0, t + step);
     std::vector<double> predicted = at_t;  // secant predictor once two points are known
@@ -489,7 +503,9 @@ HomotopyRun follow_homotopy(const BoundaryProblem<double>& problem, const std::v
     step = std::min(o.max_step, 1.5 * step);
   }
   if (t < 1) {
-    run.failure = run.steps >= o.max_steps ? "maximum steps" : "step below min_step";
+    run.failure = evaluations >= o.max_evaluations ? kMaximumEvaluations
+                  : run.steps >= o.max_steps            ? kMaximumSteps
+                                                        : "step below min_step";
     return run;
   }
   run.unknowns = std::move(at_t);
@@ -517,8 +533,9 @@ std::vector<double> continuation_stage(const BoundaryProblem<double>& problem, s
     return x;
   int evaluations = 0, steps = 0;
   std::ostringstream message;
-  bool max_steps = false;
+  bool budget_spent = false;  // steps or evaluations
   for (Homotopy homotopy : homotopies_for(problem.kind())) {
+    if (evaluations >= o.max_evaluations) break;  // the budget is the stage's, all homotopies'
     const HomotopyRun run = follow_homotopy(problem, x, homotopy, options, evaluations);
     steps += run.steps;
     message << (homotopy == Homotopy::Length ? "length" : "right end") << " homotopy: " << run.steps << " steps, ";
@@ -529,11 +546,11 @@ std::vector<double> continuation_stage(const BoundaryProblem<double>& problem, s
       return run.unknowns;
     }
     message << "stopped at t = " << run.t << " (" << run.failure << "); ";
-    max_steps = max_steps || run.failure == "maximum steps";
+    budget_spent = budget_spent || run.failure == kMaximumSteps || run.failure == kMaximumEvaluations;
   }
   stage.evaluations = evaluations;
   stage.message = message.str() + "unknowns unchanged";
-  if (max_steps) stage.termination = Termination::MaxEvaluations;
+  if (budget_spent) stage.termination = Termination::MaxEvaluations;
   return x;
 }
 
@@ -570,7 +587,7 @@ std::vector<double> restarts_stage(const BoundaryProblem<double>& problem, std::
       stage.termination = Termination::MaxEvaluations;
       break;
     }
-    local.max_evaluations = std::min(options.max_evaluations, left);
+    local.max_evaluations = std::min(options.max_evaluations, std::max(1, left / 2));  // each of its two stages
     ++tried;
     const SolveSummary<double> s = solve<double>(problem, problem, from, local);
     for (const StageSummary& st : s.stages) stage.evaluations += st.evaluations;
@@ -781,7 +798,9 @@ double gradient_norm(const MatrixT<T>& J, const std::vector<T>& r) {
 }
 
 /// Newton at the working precision on any residual `residual(x, r)` with m entries (false where
-/// it cannot be evaluated): the closed form's (solve) and the Taylor shooting's.
+/// it cannot be evaluated): the closed form's (solve) and the Taylor shooting's. Holds to
+/// options.max_evaluations: no step is begun that its Jacobian (2 n evaluations) and one trial
+/// would take past it, and no halving past it.
 template <class T, class Residual>
 std::vector<T> newton_polish(const Residual& residual, int m, std::vector<T> x, const SolveOptions& options,
                              StageSummary& stage) {
@@ -801,7 +820,13 @@ std::vector<T> newton_polish(const Residual& residual, int m, std::vector<T> x, 
   // from then on (near the separatrix r turns on a scale 1/|J| below eps^(1/3): 1.4e-12 at the
   // paper's branch at L = 100, where 113 bits did not converge with eps^(1/3) alone).
   detail::DifferenceStep difference_step = detail::DifferenceStep::CubeRootEpsilon;
-  for (int iteration = 0; iteration < o.max_iterations && evals < options.max_evaluations; ++iteration) {
+  const int step_evaluations = 2 * static_cast<int>(x.size()) + 1;  // a Jacobian and one trial
+  bool budget_spent = false;
+  for (int iteration = 0; iteration < o.max_iterations; ++iteration) {
+    if (evals + step_evaluations > options.max_evaluations) {
+      budget_spent = true;
+      break;
+    }
     if (current == 0) {
       stage.message = "residual exactly zero";
       break;
@@ -829,7 +854,7 @@ std::vector<T> newton_polish(const Residual& residual, int m, std::vector<T> x, 
     }
     bool improved = false;
     T t(1);
-    for (int halving = 0; halving <= o.max_halvings; ++halving, t /= 2) {
+    for (int halving = 0; halving <= o.max_halvings && evals < options.max_evaluations; ++halving, t /= 2) {
       std::vector<T> trial = x;
       for (std::size_t j = 0; j < x.size(); ++j) trial[j] -= t * dx[j];
       std::vector<T> rt;
@@ -849,7 +874,10 @@ std::vector<T> newton_polish(const Residual& residual, int m, std::vector<T> x, 
       difference_step = detail::DifferenceStep::TwoThirdsPowerEpsilon;
     }
   }
-  if (evals >= options.max_evaluations) stage.message = "maximum evaluations";
+  if (budget_spent || evals >= options.max_evaluations) {
+    stage.message = "maximum evaluations";
+    stage.termination = Termination::MaxEvaluations;
+  }
   stage.evaluations = evals;
   return x;
 }
@@ -946,8 +974,11 @@ StageSummary run_stage(Stage which, std::vector<T>& x, const Cost& cost, const S
   x = body(stage);
   stage.seconds = seconds_since(ts);
   stage.final_cost = to_double(cost(x));
-  // restarts has a budget of its own (its starts' stages each get max_evaluations).
-  const int budget = which == Stage::Restarts ? options.restarts.max_evaluations : options.max_evaluations;
+  // restarts and continuation have budgets of their own (their solves' stages each get at most
+  // max_evaluations).
+  const int budget = which == Stage::Restarts        ? options.restarts.max_evaluations
+                     : which == Stage::Continuation ? options.continuation.max_evaluations
+                                                    : options.max_evaluations;
   const bool budget_spent = stage.evaluations >= budget || stage.termination == Termination::MaxEvaluations;
   stage.termination = classify(std::isfinite(stage.final_cost), diverged(x, options.divergence_bound),
                                stage.final_cost, options.tolerance * options.tolerance / 2, budget_spent);

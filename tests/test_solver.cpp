@@ -128,6 +128,23 @@ TEST(Pipeline, NoFalseSuccess) {
   EXPECT_NE(s.BriefReport().find("not-converged"), std::string::npos);
 }
 
+/// The continuation stage holds to continuation.max_evaluations, all its correctors together (each
+/// Levenberg-Marquardt may end 2 past what it was given: its first iteration evaluates r and J),
+/// and says the budget stopped it (it had no budget but its steps: max_steps x 200; found with
+/// fuzz_solve, whose short solve held every other stage to 16 evaluations).
+TEST(Pipeline, ContinuationHoldsToTheEvaluationBudget) {
+  const ProblemSpec spec = paper_problem(20, -2, -2);
+  const SolveSummary<double> whole = solve<double>(spec, options({Stage::Continuation}, 1e-12));
+  ASSERT_GT(whole.stages[0].evaluations, 100) << whole.BriefReport();  // the budget below must bind
+  SolveOptions few = options({Stage::Continuation}, 1e-12);
+  few.continuation.max_evaluations = 40;
+  const SolveSummary<double> s = solve<double>(spec, few);
+  EXPECT_LE(s.stages[0].evaluations, few.continuation.max_evaluations + 2) << s.stages[0].message;
+  EXPECT_EQ(s.status, SolveStatus::NotConverged);
+  EXPECT_EQ(s.termination, Termination::MaxEvaluations) << s.stages[0].message;
+  EXPECT_NE(s.stages[0].message.find("maximum evaluations"), std::string::npos) << s.stages[0].message;
+}
+
 // --- the well-posed extensions, on rods of known shape (scaled rod, b = 0.8) ---
 
 using test::scaled_problem;

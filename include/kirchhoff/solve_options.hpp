@@ -76,6 +76,9 @@ struct ContinuationOptions {
   double max_step = 0.25;      ///< largest step in t
   double min_step = 1e-6;      ///< a step halved below this ends the stage (stalled)
   int max_steps = 400;         ///< accepted and rejected steps
+  /// Of all its correctors together (each at most 200) and the first problem's local solve (each
+  /// stage at most SolveOptions::max_evaluations); 80000 = 400 steps of 200, what the steps allowed.
+  int max_evaluations = 80000;
   /// |r| each intermediate corrector must reach (scaled units); the last one aims at the tolerance.
   double corrector_tolerance = 1e-9;
   /// A corrector that moves an unknown by more than max_jump (1 + |x_j|) from the predictor is

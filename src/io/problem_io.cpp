@@ -322,6 +322,7 @@ SolverSpec read_solver(const json& node, const std::string& path, const std::set
     read_optional(r, "max_step", o.continuation.max_step);
     read_optional(r, "min_step", o.continuation.min_step);
     read_optional(r, "max_steps", o.continuation.max_steps);
+    read_optional(r, "max_evaluations", o.continuation.max_evaluations);
     read_optional(r, "corrector_tolerance", o.continuation.corrector_tolerance);
     read_optional(r, "max_jump", o.continuation.max_jump);
   });

@@ -191,6 +191,7 @@ SolveOptions short_solve_options(ByteSource& in) {
   // input of slow evaluations (Jet Taylor integrations near kWeakForceSteps, ~0.07 s each at -O3)
   // would run 24 starts x 2 stages x 16 evaluations (solve/restarts-budget-slow).
   options.restarts.max_evaluations = options.max_evaluations;
+  options.continuation.max_evaluations = options.max_evaluations;  // likewise (80000 by default)
   options.continuation.max_steps = 1 + in.byte() % 8;
   if (stages & 0x80) options.tolerance = std::ldexp(1.0, -(in.byte() % 64));
   return options;
@@ -202,6 +203,18 @@ void check_solve(const BoundaryProblem<T>& problem, const BoundaryProblem<double
   SolveSummary<T> summary;
   if (refused_cleanly("solve", [&] { summary = kirchhoff::solve<T>(problem, problem_double, problem.start(), options); }))
     defect("solve refused a validated problem with valid options");
+  // Every stage held to its budget (work bounded in evaluations, each bounded by the Taylor cap),
+  // give or take the one step it may finish: a simplex shrink, a Levenberg-Marquardt iteration, the
+  // two stages of a restart or of the first homotopy problem.
+  const int slack = 2 * static_cast<int>(problem.num_unknowns()) + 8;
+  for (const StageSummary& stage : summary.stages) {
+    const int budget = stage.stage == Stage::Restarts       ? options.restarts.max_evaluations
+                       : stage.stage == Stage::Continuation ? options.continuation.max_evaluations
+                                                            : options.max_evaluations;
+    if (stage.evaluations > budget + slack)
+      defect("stage " + to_string(stage.stage) + " took " + std::to_string(stage.evaluations) +
+             " evaluations, its budget " + std::to_string(budget));
+  }
   if (summary.status != SolveStatus::Converged) return;
   // A converged verdict: a finite result whose residual, recomputed here, meets the tolerance.
   for (std::size_t i = 0; i < summary.unknowns.size(); ++i) expect_finite(summary.unknowns[i], "converged unknown");

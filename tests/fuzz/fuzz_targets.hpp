@@ -8,8 +8,9 @@
 //   closed_form  the closed form on parameters from bytes (double, or MPFR at 24..88 bits):
 //                InvalidInput, or every number of every state finite;
 //   solve        a problem of any kind from bytes: its residual at unknowns from bytes, then a
-//                short solve (max_evaluations <= 16); a "converged" verdict must have a finite
-//                result whose residual, recomputed, meets the tolerance.
+//                short solve (every budget <= 16 evaluations); every stage within its budget
+//                (give or take the step it may finish), and a "converged" verdict must have a
+//                finite result whose residual, recomputed, meets the tolerance.
 // A crash, a sanitizer report or a FuzzDefect is a finding.
 #include <cstddef>
 #include <cstdint>
