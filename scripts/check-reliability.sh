@@ -80,15 +80,12 @@ grep -E "ERROR SUMMARY|definitely lost" "$valgrind_out/memcheck.log" | sed 's/^=
 echo "-- valgrind clean: kirchhoff paper in $(( $(date +%s) - valgrind_started )) s under memcheck"
 rm -rf "$valgrind_out"
 
-# Each target first replays its seeds and its findings (tests/fuzz/regressions/<target>), then
-# mutates them for FUZZ_SECONDS. A fixed FUZZ_SEED makes the mutations the same from run to run up
-# to where coverage (timing-free here, but not bit-reproducible: README) makes them part; the
-# by-hand runs of the same seed, several times longer, ran clean before this landed (README).
-if [ "$fuzz_seconds" -gt 0 ]; then
-  budget=(-max_total_time="$fuzz_seconds" -seed="$fuzz_seed" -reload=0); what="in ${fuzz_seconds} s (seed ${fuzz_seed})"
-else
-  budget=(-runs=0); what="(seeds and findings replayed once)"
-fi
+# Each target first replays its seeds and its findings (tests/fuzz/regressions/<target>) once,
+# then mutates them for FUZZ_SECONDS, but the findings named *-slow: those are replayed, not
+# mutated (one takes ~80 s here, and so do its mutants: they would spend the run on a few inputs).
+# A fixed FUZZ_SEED makes the mutations the same from run to run up to where coverage (no timing
+# in the targets, yet not bit-reproducible far out: README) makes them part; by-hand runs of the
+# same seed, five to ten times longer, ran clean before this landed.
 echo "== 4. libFuzzer targets: the seeds and findings replayed, then ${fuzz_seconds} s of fuzzing each (seed ${fuzz_seed})"
 fuzz_dir=build-san/fuzz
 rm -rf "$fuzz_dir"
@@ -96,26 +93,36 @@ python3 tests/fuzz/make_seeds.py . "$fuzz_dir/seeds"
 mkdir -p "$fuzz_dir/artifacts"
 summary=()
 for target in reader closed_form solve; do
-  mkdir -p "$fuzz_dir/corpus/$target" "$fuzz_dir/regressions/$target"
+  mkdir -p "$fuzz_dir/corpus/$target" "$fuzz_dir/regressions/$target" "$fuzz_dir/slow/$target"
   if [ -d "tests/fuzz/regressions/$target" ]; then
-    find "tests/fuzz/regressions/$target" -type f ! -name 'README*' -exec cp {} "$fuzz_dir/regressions/$target/" \;
+    find "tests/fuzz/regressions/$target" -type f ! -name 'README*' ! -name '*-slow' -exec cp {} "$fuzz_dir/regressions/$target/" \;
+    find "tests/fuzz/regressions/$target" -type f -name '*-slow' -exec cp {} "$fuzz_dir/slow/$target/" \;
   fi
-  log="$fuzz_dir/fuzz_$target.log"
   # -timeout: one input running this long (wall, on a loaded machine) is a hang (a finding):
   # 60 s, but 600 s for solve, whose short solve is up to 5 stages x 16 evaluations, each a Jet
   # Taylor integration of up to ~1 s at -O3 under the step cap (~100 s in this build); there the
   # target itself checks the work, in evaluations per stage. -rss_limit_mb: 4 GB a finding.
   timeout_seconds=60
   [ "$target" = solve ] && timeout_seconds=600
-  if ! "build-san/tests/fuzz/fuzz_$target" "$fuzz_dir/corpus/$target" "$fuzz_dir/seeds/$target" \
-       "$fuzz_dir/regressions/$target" "${budget[@]}" -timeout="$timeout_seconds" -rss_limit_mb=4096 -print_final_stats=1 \
-       -artifact_prefix="$fuzz_dir/artifacts/$target-" > "$log" 2>&1; then
-    tail -n 80 "$log"
-    echo "fuzz_$target: crash or timeout (input in $fuzz_dir/artifacts/)"
-    exit 1
+  fuzz() {  # fuzz <what> <libFuzzer arguments...>: prints the executions; a finding ends the script
+    local what=$1 log="$fuzz_dir/fuzz_$target.$1.log"
+    shift
+    if ! "build-san/tests/fuzz/fuzz_$target" "$@" -timeout="$timeout_seconds" -rss_limit_mb=4096 -print_final_stats=1 \
+         -artifact_prefix="$fuzz_dir/artifacts/$target-" > "$log" 2>&1; then
+      tail -n 80 "$log" >&2
+      echo "fuzz_$target ($what): crash or timeout (input in $fuzz_dir/artifacts/)" >&2
+      exit 1
+    fi
+    sed -n 's/^stat::number_of_executed_units: *//p' "$log"
+  }
+  replayed=$(fuzz replay -runs=0 "$fuzz_dir/seeds/$target" "$fuzz_dir/regressions/$target" "$fuzz_dir/slow/$target")
+  line="fuzz_$target: $replayed inputs replayed"
+  if [ "$fuzz_seconds" -gt 0 ]; then
+    executions=$(fuzz fuzzing "$fuzz_dir/corpus/$target" "$fuzz_dir/seeds/$target" "$fuzz_dir/regressions/$target" \
+                 -max_total_time="$fuzz_seconds" -seed="$fuzz_seed" -reload=0)
+    line+=", then $executions executions in ${fuzz_seconds} s (seed ${fuzz_seed})"
   fi
-  executions=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log")
-  summary+=("fuzz_$target: $executions executions $what, no crash")
+  summary+=("$line, no crash")
 done
 printf '%s\n' "${summary[@]}"
 echo "== reliability checks passed in $(elapsed)"
