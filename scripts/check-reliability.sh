@@ -100,7 +100,7 @@ for target in reader closed_form solve; do
   fi
   # -timeout: one input running this long (wall, on a loaded machine) is a hang (a finding):
   # 60 s, but 600 s for solve, whose short solve is up to 5 stages x 16 evaluations, each a Jet
-  # Taylor integration of up to ~1 s at -O3 under the step cap (~100 s in this build); there the
+  # Taylor integration of 1 to 2 s at -O3 under the step cap (100 s and more here); there the
   # target itself checks the work, in evaluations per stage. -rss_limit_mb: 4 GB a finding.
   timeout_seconds=60
   [ "$target" = solve ] && timeout_seconds=600
