@@ -68,6 +68,14 @@ std::string to_string(Termination termination) {
   return "unknown";
 }
 
+int SolveOptions::budget(Stage stage) const {
+  switch (stage) {
+    case Stage::Restarts: return restarts.max_evaluations;
+    case Stage::Continuation: return continuation.max_evaluations;
+    default: return max_evaluations;
+  }
+}
+
 void SolveOptions::validate() const {
   const auto require = [](bool ok, const std::string& field, const char* what) {
     if (!ok) throw InvalidInput("solver." + field, what);
@@ -974,12 +982,8 @@ StageSummary run_stage(Stage which, std::vector<T>& x, const Cost& cost, const S
   x = body(stage);
   stage.seconds = seconds_since(ts);
   stage.final_cost = to_double(cost(x));
-  // restarts and continuation have budgets of their own (their solves' stages each get at most
-  // max_evaluations).
-  const int budget = which == Stage::Restarts        ? options.restarts.max_evaluations
-                     : which == Stage::Continuation ? options.continuation.max_evaluations
-                                                    : options.max_evaluations;
-  const bool budget_spent = stage.evaluations >= budget || stage.termination == Termination::MaxEvaluations;
+  const bool budget_spent =
+      stage.evaluations >= options.budget(which) || stage.termination == Termination::MaxEvaluations;
   stage.termination = classify(std::isfinite(stage.final_cost), diverged(x, options.divergence_bound),
                                stage.final_cost, options.tolerance * options.tolerance / 2, budget_spent);
   return stage;

@@ -146,6 +146,10 @@ struct SolveOptions {
 
   /// Throws InvalidInput naming "solver.<field>" ("solver.stages[1]", "solver.polish.max_halvings").
   void validate() const;
+
+  /// The evaluations stage `stage` may spend: restarts.max_evaluations, continuation.max_evaluations
+  /// (their solves' stages each get at most max_evaluations), else max_evaluations.
+  int budget(Stage stage) const;
 };
 
 }  // namespace kirchhoff

@@ -208,9 +208,7 @@ void check_solve(const BoundaryProblem<T>& problem, const BoundaryProblem<double
   // two stages of a restart or of the first homotopy problem.
   const int slack = 2 * static_cast<int>(problem.num_unknowns()) + 8;
   for (const StageSummary& stage : summary.stages) {
-    const int budget = stage.stage == Stage::Restarts       ? options.restarts.max_evaluations
-                       : stage.stage == Stage::Continuation ? options.continuation.max_evaluations
-                                                            : options.max_evaluations;
+    const int budget = options.budget(stage.stage);
     if (stage.evaluations > budget + slack)
       defect("stage " + to_string(stage.stage) + " took " + std::to_string(stage.evaluations) +
              " evaluations, its budget " + std::to_string(budget));
