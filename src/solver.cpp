@@ -267,11 +267,14 @@ struct CeresResidual {
   }
 };
 
-/// CeresResidual with its Jacobian by Jets, each point evaluated once. Levenberg-Marquardt asks
-/// for the residual alone at a candidate and, when it takes the step, for the residual and the
-/// Jacobian at that same point: here every point is evaluated in Jets (the value parts are the
-/// residual: the same operations but Jet division's x * (1 / y), within an ulp of x / y), and the
-/// second request is answered from the first. Ceres' counts of evaluations are unchanged.
+/// CeresResidual with its Jacobian by Jets, each point evaluated once where it can be. Levenberg-
+/// Marquardt asks for the residual alone at a candidate and, when it takes the step, for the
+/// residual and the Jacobian at that same point. A candidate is evaluated in Jets (the value parts
+/// are the residual: the same operations but Jet division's x * (1 / y), within an ulp of x / y)
+/// and the second request answered from them; but a candidate that follows a rejected one, in
+/// double: rejections come in runs (at the rounding floor every step is), and a rejected point
+/// needs no derivatives. Taken after all, its Jacobian request evaluates it in Jets (their values
+/// are then the residual). Ceres' counts of evaluations are unchanged.
 template <int kResiduals, int kUnknowns>
 class CeresJetCost final : public ceres::SizedCostFunction<kResiduals, kUnknowns> {
  public:
@@ -279,19 +282,31 @@ class CeresJetCost final : public ceres::SizedCostFunction<kResiduals, kUnknowns
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
     const double* x = parameters[0];
-    if (!cached_ || std::memcmp(x, x_.data(), sizeof x_) != 0) {
+    const bool wants_jacobian = jacobians != nullptr && jacobians[0] != nullptr;
+    if (!has_point_ || std::memcmp(x, x_.data(), sizeof x_) != 0) {
+      // A new point; the previous one was rejected if its Jacobian was never asked for.
+      const bool after_rejection = has_point_ && !jacobian_asked_;
+      std::memcpy(x_.data(), x, sizeof x_);
+      has_point_ = true;
+      jacobian_asked_ = jets_ = in_double_ = false;
+      if (!wants_jacobian && after_rejection) {
+        evaluable_ = residual_(x, r_double_.data());
+        in_double_ = true;
+      }
+    }
+    jacobian_asked_ = jacobian_asked_ || wants_jacobian;
+    if (!jets_ && (wants_jacobian || !in_double_)) {
       std::array<Jet, kUnknowns> xj;
       for (int i = 0; i < kUnknowns; ++i) xj[static_cast<std::size_t>(i)] = Jet(x[i], i);
-      std::memcpy(x_.data(), x, sizeof x_);
       evaluable_ = residual_(xj.data(), r_.data());
-      cached_ = true;
+      jets_ = true;
     }
     if (!evaluable_) return false;
     for (int i = 0; i < kResiduals; ++i) {
-      const Jet& ri = r_[static_cast<std::size_t>(i)];
-      residuals[i] = ri.a;
-      if (jacobians != nullptr && jacobians[0] != nullptr)
-        for (int j = 0; j < kUnknowns; ++j) jacobians[0][i * kUnknowns + j] = ri.v[j];  // row-major
+      const std::size_t k = static_cast<std::size_t>(i);
+      residuals[i] = jets_ ? r_[k].a : r_double_[k];
+      if (wants_jacobian)
+        for (int j = 0; j < kUnknowns; ++j) jacobians[0][i * kUnknowns + j] = r_[k].v[j];  // row-major
     }
     return true;
   }
@@ -299,9 +314,13 @@ class CeresJetCost final : public ceres::SizedCostFunction<kResiduals, kUnknowns
  private:
   using Jet = ceres::Jet<double, kUnknowns>;
   CeresResidual<kResiduals, kUnknowns> residual_;
-  mutable bool cached_ = false, evaluable_ = false;  // one solve, one thread (num_threads = 1)
+  // The last point asked for (one solve, one thread: num_threads = 1): evaluated in Jets (jets_;
+  // their values answer) and/or in double (in_double_), whether it could be, whether its Jacobian
+  // was asked for.
+  mutable bool has_point_ = false, jets_ = false, in_double_ = false, evaluable_ = false, jacobian_asked_ = false;
   mutable std::array<double, kUnknowns> x_{};
   mutable std::array<Jet, kResiduals> r_;
+  mutable std::array<double, kResiduals> r_double_{};
 };
 
 template <int kResiduals, int kUnknowns>
@@ -309,9 +328,37 @@ ceres::CostFunction* make_cost_function(const BoundaryProblem<double>& problem, 
   return new CeresJetCost<kResiduals, kUnknowns>(problem, options);
 }
 
+/// Rejected steps in a row, with the cost already below the stage's target (|r| <= tolerance),
+/// after which the ceres stage takes the cost to be at its rounding floor and stops (they shrink
+/// Ceres' trust region 1024-fold). Without it Levenberg-Marquardt shrinks the region until the step
+/// rounds to nothing (parameter tolerance): on the 16 x 16 ceres map of the paper's L = 10
+/// problem 18,569 evaluations against 16,781, the unknowns within 5.6e-16 of each other (a few
+/// ulps: steps of rounding noise) and the largest |r| the same, 5.3e-16.
+constexpr int kRejectionsAtTheFloor = 4;
+
+/// Stops Levenberg-Marquardt after kRejectionsAtTheFloor rejected steps in a row at a cost <= target.
+class StopAtTheRoundingFloor final : public ceres::IterationCallback {
+ public:
+  explicit StopAtTheRoundingFloor(double target_cost) : target_cost_(target_cost) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& summary) override {
+    if (summary.iteration == 0 || summary.step_is_successful) {
+      rejections_ = 0;
+      return ceres::SOLVER_CONTINUE;
+    }
+    return ++rejections_ >= kRejectionsAtTheFloor && summary.cost <= target_cost_ ? ceres::SOLVER_TERMINATE_SUCCESSFULLY
+                                                                                : ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  double target_cost_;
+  int rejections_ = 0;
+};
+
 /// Levenberg-Marquardt on a Ceres problem with the ceres stage's options; the stage's
-/// evaluations, gradient norm, termination (budget) and message.
-void levenberg_marquardt(ceres::Problem& cp, const SolveOptions& options, StageSummary& stage) {
+/// evaluations, gradient norm, termination (budget) and message. With `stop_at_floor`, it stops
+/// once the cost (|r|^2 / 2) is at its rounding floor below the stage's target (StopAtTheRoundingFloor).
+void levenberg_marquardt(ceres::Problem& cp, const SolveOptions& options, StageSummary& stage,
+                         bool stop_at_floor = false) {
   ceres::Solver::Options o;
   o.minimizer_type = ceres::TRUST_REGION;
   o.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
@@ -323,12 +370,17 @@ void levenberg_marquardt(ceres::Problem& cp, const SolveOptions& options, StageS
   o.logging_type = ceres::SILENT;
   o.minimizer_progress_to_stdout = false;
   o.num_threads = 1;
+  StopAtTheRoundingFloor at_the_floor(options.target_cost());
+  if (stop_at_floor) o.callbacks.push_back(&at_the_floor);
   ceres::Solver::Summary summary;
   ceres::Solve(o, &cp, &summary);
   stage.evaluations = summary.num_residual_evaluations + summary.num_jacobian_evaluations;
   if (!summary.iterations.empty()) stage.gradient_norm = summary.iterations.back().gradient_norm;
   if (summary.termination_type == ceres::NO_CONVERGENCE) stage.termination = Termination::MaxEvaluations;
-  stage.message = summary.message;
+  stage.message = summary.termination_type == ceres::USER_SUCCESS
+                      ? "cost at its rounding floor below the tolerance (" + std::to_string(kRejectionsAtTheFloor) +
+                            " steps rejected in a row)"
+                      : summary.message;
 }
 
 /// Levenberg-Marquardt on one residual block (the cost function is taken over by Ceres).
@@ -336,7 +388,7 @@ std::vector<double> ceres_minimise(ceres::CostFunction* cost, std::vector<double
                                    StageSummary& stage) {
   ceres::Problem cp;
   cp.AddResidualBlock(cost, nullptr, x.data());
-  levenberg_marquardt(cp, options, stage);
+  levenberg_marquardt(cp, options, stage, /*stop_at_floor=*/true);
   return x;
 }
 
@@ -985,7 +1037,7 @@ StageSummary run_stage(Stage which, std::vector<T>& x, const Cost& cost, const S
   const bool budget_spent =
       stage.evaluations >= options.budget(which) || stage.termination == Termination::MaxEvaluations;
   stage.termination = classify(std::isfinite(stage.final_cost), diverged(x, options.divergence_bound),
-                               stage.final_cost, options.tolerance * options.tolerance / 2, budget_spent);
+                               stage.final_cost, options.target_cost(), budget_spent);
   return stage;
 }
 
@@ -1103,7 +1155,7 @@ SolveSummary<double> solve_by_shooting(const BoundaryProblem<double>& problem, c
     const Stage which = options.stages[k];
     out.stages.push_back(run_stage(which, x, cost, options, [&](StageSummary& stage) {
       if (which == Stage::Simplex)
-        return simplex_gsl(cost, x, options.tolerance * options.tolerance / 2,
+        return simplex_gsl(cost, x, options.target_cost(),
                            last ? 0.0 : options.simplex.size_tolerance, options.max_evaluations, options.simplex,
                            stage);
       // ceres; polish is the same Levenberg-Marquardt here (double only)

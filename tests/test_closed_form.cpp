@@ -7,8 +7,10 @@
 
 #include <ceres/jet.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 #include <string>
 #include <type_traits>
@@ -85,21 +87,32 @@ TEST(ClosedForm, AgreesWithRk8pdAtRandomParameters) {
   RecordProperty("worst_difference", std::to_string(worst));
 }
 
-/// The initial state is the one the parameters describe: z0, d3(0), M3 = M.d3, Mz = M.Z,
-/// beta'(0) = P from z' = (kappa x d3).Z = -sin(beta0) P, and the angles alpha0, gamma0.
-/// The rod without position (what a clamped-loaded residual builds) holds the same state to the
-/// bit but R, in double and in the Jets of the ceres stage: R is 0 where it would come from M and
+/// The largest difference seen by expect_same_state_but_position, in eps.
+double worst_frame_only_eps = 0;
+
+/// The rod without position (what a clamped-loaded residual builds) holds the same state but R,
+/// in double and in the Jets of the ceres stage, to 64 eps relative to max(1, |v|) for values and
+/// derivative parts (its Carlson loop carries two RJ, not three, and may stop a pass sooner: the
+/// same integrals to rounding; measured at most 12 eps): R is 0 where it would come from M and
 /// D(am u), and the full one in the weak-force regime. 300 random rods at five arc lengths.
 template <class T>
 void expect_same_state_but_position(const RodParameters<T>& p, const std::vector<double>& arc) {
   using std::sqrt;
   const ClosedFormRod<T> full(p), frame_only(p, false);
   const T M0 = sqrt(full.state(T(0)).M.squaredNorm());
-  const auto same = [](const T& a, const T& b) {
+  constexpr double kEps = std::numeric_limits<double>::epsilon();
+  const auto close = [&](double a, double b) {
+    const double e = std::abs(a - b) / std::max(1.0, std::abs(a)) / kEps;
+    worst_frame_only_eps = std::max(worst_frame_only_eps, e);
+    return e <= 64;
+  };
+  const auto same = [&](const T& a, const T& b) {
     if constexpr (std::is_same_v<T, double>) {
-      return a == b;
+      return close(a, b);
     } else {
-      return a.a == b.a && a.v == b.v;
+      bool ok = close(a.a, b.a);
+      for (int k = 0; k < a.v.size(); ++k) ok = close(a.v[k], b.v[k]) && ok;
+      return ok;
     }
   };
   for (double sd : arc) {
@@ -131,8 +144,12 @@ TEST(ClosedForm, WithoutPositionTheSameStateButR) {
                            Jet2(p.P, 1),        Jet2(p.z0), Jet2(p.alpha0), Jet2(p.gamma0)};
     expect_same_state_but_position<Jet2>(pj, arc);
   }
+  RecordProperty("worst_eps", std::to_string(worst_frame_only_eps));
+  std::printf("frame-only rod against the full one: worst %.2f eps\n", worst_frame_only_eps);
 }
 
+/// The initial state is the one the parameters describe: z0, d3(0), M3 = M.d3, Mz = M.Z,
+/// beta'(0) = P from z' = (kappa x d3).Z = -sin(beta0) P, and the angles alpha0, gamma0.
 TEST(ClosedForm, InitialStateMatchesParameters) {
   std::mt19937 g(7);
   for (int i = 0; i < 200; ++i) {

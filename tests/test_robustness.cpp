@@ -205,10 +205,10 @@ TEST(Robustness, DISABLED_FourThousandProblemsOfTwentyFiveSeeds) {
   const int with_restarts = solved_over_seeds(SolveOptions{}.stages, "default");
   const int without = solved_over_seeds({Stage::Simplex, Stage::Ceres, Stage::Continuation}, "without restarts");
   std::printf("4000 problems: default %d, without restarts %d\n", with_restarts, without);
-  // 3997 and 3851 before the ceres stage's one evaluation per point (2026-12-18); 3856 without
-  // restarts before the P = 0 Jacobian fix.
+  // 3997 and 3851 before the ceres stage's one evaluation per point (2026-12-18); 3847 without
+  // restarts before its stop at the rounding floor (2026-12-23); 3856 before the P = 0 Jacobian fix.
   EXPECT_EQ(with_restarts, 3999);
-  EXPECT_EQ(without, 3847);
+  EXPECT_EQ(without, 3848);
 }
 
 // The restarts stage: deterministic (the same starts, the same answer), a no-op at a root, and

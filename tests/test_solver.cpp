@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <utility>
 #include <vector>
@@ -143,6 +145,38 @@ TEST(Pipeline, ContinuationHoldsToTheEvaluationBudget) {
   EXPECT_EQ(s.status, SolveStatus::NotConverged);
   EXPECT_EQ(s.termination, Termination::MaxEvaluations) << s.stages[0].message;
   EXPECT_NE(s.stages[0].message.find("maximum evaluations"), std::string::npos) << s.stages[0].message;
+}
+
+/// The ceres stage stops once its cost is at the rounding floor below the tolerance (4 steps
+/// rejected in a row; a step that rounds to nothing, Ceres' parameter test, may end it first, as
+/// from near (-0.2583, -0.3740)). The L = 10 roots it reaches from the paper's start and from near
+/// the paper's printed root are within 2 eps max(1, |x|) of the 256-bit polish of them (an
+/// independent Newton at 256 bits; measured 0.11 and 0.38 eps from the paper's start, 0 from the
+/// other). Where |r| cannot reach the tolerance (1e-20 in double) the stop never takes effect:
+/// the stage ends on Ceres' own test, not converged.
+TEST(Pipeline, CeresStopsAtItsRoundingFloor) {
+  for (const auto& [M3, P] : {std::pair{-2.0, -2.0}, std::pair{-0.2583, -0.3740}}) {
+    const SolveSummary<double> d = solve<double>(paper_problem(10, M3, P), options({Stage::Simplex, Stage::Ceres}, 1e-12));
+    ASSERT_EQ(d.status, SolveStatus::Converged) << d.BriefReport();
+    if (M3 == -2.0) {
+      EXPECT_NE(d.stages.back().message.find("rounding floor"), std::string::npos) << d.stages.back().message;
+    }
+    MpfrPrecisionGuard guard(256);
+    const SolveSummary<Mpfr> m =
+        solve<Mpfr>(paper_problem(10, d.unknowns[0], d.unknowns[1]), options({Stage::Polish}, 1e-70));
+    ASSERT_EQ(m.status, SolveStatus::Converged) << m.BriefReport();
+    for (int i = 0; i < 2; ++i) {
+      const double root = to_double(m.unknowns[i]);
+      const double eps = std::abs(d.unknowns[i] - root) / (std::max(1.0, std::abs(root)) * 0x1p-52);
+      std::printf("start (%g, %g), unknown %d: %.2f eps from the 256-bit root\n", M3, P, i, eps);
+      EXPECT_LE(eps, 2);
+    }
+  }
+  const SolveSummary<double> unreachable =
+      solve<double>(paper_problem(10, -2, -2), options({Stage::Simplex, Stage::Ceres}, 1e-20));
+  EXPECT_EQ(unreachable.status, SolveStatus::NotConverged) << unreachable.BriefReport();
+  EXPECT_EQ(unreachable.stages.back().message.find("rounding floor"), std::string::npos)
+      << unreachable.stages.back().message;
 }
 
 // --- the well-posed extensions, on rods of known shape (scaled rod, b = 0.8) ---

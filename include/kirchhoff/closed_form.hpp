@@ -749,15 +749,23 @@ typename ClosedFormRod<T>::Phase ClosedFormRod<T>::phase(const T& u) const {
   const T p1 = (r.one_minus_z2 + r.z2_minus_z1 * cn2) / r.one_minus_z1;  // 1 - n1 sn^2
   const T pN = one_minus_N_ + N_ * cn2;  // 1 - N sn^2, a sum of non-negative terms
   const bool need1 = !is_zero(A_), need2 = !is_zero(B_), with_N = need2 && !is_zero(pi2_c1_);
-  const auto v = detail::carlson_rf_rj<T, 3>(cn2, dn * dn, T(1),
-                                             {T(1), need1 ? p1 : T(1), with_N ? pN : T(1)});
+  // rj = RJ(cn^2, dn^2, 1, p) for p = 1 (RD: the position's D), p1 and pN; p = 1 stands in for one
+  // not needed. Without the position the loop carries two RJ, not three (a fifth of a Jet residual
+  // less for clamped-loaded).
+  std::array<T, 3> rj;
+  if (with_position_) {
+    rj = detail::carlson_rf_rj<T, 3>(cn2, dn * dn, T(1), {T(1), need1 ? p1 : T(1), with_N ? pN : T(1)}).rj;
+  } else {
+    const auto v = detail::carlson_rf_rj<T, 2>(cn2, dn * dn, T(1), {need1 ? p1 : T(1), with_N ? pN : T(1)});
+    rj = {T(0), v.rj[0], v.rj[1]};
+  }
   const T D_complete = modulus_.periodic() ? modulus_.D() : T(0);
-  out.D = with_position_ ? T(sn3 * v.rj[0] / 3 + 2 * periods * D_complete) : T(0);
-  out.pix1 = need1 ? T(sn3 * v.rj[1] / 3 + 2 * periods * cpl_pix1_) : T(0);
+  out.D = with_position_ ? T(sn3 * rj[0] / 3 + 2 * periods * D_complete) : T(0);
+  out.pix1 = need1 ? T(sn3 * rj[1] / 3 + 2 * periods * cpl_pix1_) : T(0);
   if (need2) {
     using std::atan;
     // Pi(n2; am u) = 2 j Pi(n2) + c1 Pi(N; phi_r) + c2 F(phi_r) + c3 atan(sqrt(nu N) sn cn / dn).
-    const T pi_N = with_N ? T(red.r + N_ * sn3 * v.rj[2] / 3) : T(0);
+    const T pi_N = with_N ? T(red.r + N_ * sn3 * rj[2] / 3) : T(0);
     const T turn = is_zero(pi2_c3_) ? T(0) : T(pi2_c3_ * detail::fast_atan(T(sqrt_nu_N_ * sn * cn / dn)));
     out.pi2 = 2 * periods * cpl_pi2_ + pi2_c1_ * pi_N + pi2_c2_ * red.r + turn;
   } else {

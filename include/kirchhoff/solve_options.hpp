@@ -150,6 +150,9 @@ struct SolveOptions {
   /// The evaluations stage `stage` may spend: restarts.max_evaluations, continuation.max_evaluations
   /// (their solves' stages each get at most max_evaluations), else max_evaluations.
   int budget(Stage stage) const;
+
+  /// The cost |r|^2 / 2 (deflated where roots are) at or below which a stage has converged.
+  double target_cost() const { return tolerance * tolerance / 2; }
 };
 
 }  // namespace kirchhoff
