@@ -142,8 +142,8 @@ class ClosedFormRod {
   explicit ClosedFormRod(const RodParameters<T>& parameters);
   /// Without `with_position`, states leave R = 0 where it would come from M and R_Z (in the
   /// weak-force regime and at F = 0 it is still computed, and a rod coiled too far refused): no
-  /// complete D, no D(am u); everything else the same to the bit (what a residual of the end
-  /// frame and moment needs).
+  /// complete D, no D(am u) (its phase's Carlson loop carries two RJ, not three); everything else
+  /// the same to rounding, within 64 eps (what a residual of the end frame and moment needs).
   ClosedFormRod(const RodParameters<T>& parameters, bool with_position);
 
   /// The state at s (any real s; s < 0 continues the rod backwards); every number finite, else
@@ -750,8 +750,8 @@ typename ClosedFormRod<T>::Phase ClosedFormRod<T>::phase(const T& u) const {
   const T pN = one_minus_N_ + N_ * cn2;  // 1 - N sn^2, a sum of non-negative terms
   const bool need1 = !is_zero(A_), need2 = !is_zero(B_), with_N = need2 && !is_zero(pi2_c1_);
   // rj = RJ(cn^2, dn^2, 1, p) for p = 1 (RD: the position's D), p1 and pN; p = 1 stands in for one
-  // not needed. Without the position the loop carries two RJ, not three (a fifth of a Jet residual
-  // less for clamped-loaded).
+  // not needed. Without the position the loop carries two RJ, not three (4.6 % fewer instructions
+  // for the ceres map of the paper's L = 10 problem); it may then stop a pass sooner.
   std::array<T, 3> rj;
   if (with_position_) {
     rj = detail::carlson_rf_rj<T, 3>(cn2, dn * dn, T(1), {T(1), need1 ? p1 : T(1), with_N ? pN : T(1)}).rj;
