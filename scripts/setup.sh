@@ -13,7 +13,7 @@ packages=(
   libopenmpi-dev openmpi-bin
   doxygen
   python3-vtk9
-  clang libclang-rt-14-dev valgrind
+  clang libclang-rt-14-dev libomp-dev valgrind
 )
 missing=()
 for p in "${packages[@]}"; do
