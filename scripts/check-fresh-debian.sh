@@ -21,7 +21,7 @@ command -v debootstrap >/dev/null || { apt-get update -qq; apt-get install -y -q
 
 # The mirror of this machine's apt sources (deb822 .sources or one-line sources.list).
 mirror=$(grep -hsE '^(URIs:|deb )' /etc/apt/sources.list.d/debian.sources /etc/apt/sources.list \
-           | grep -v security | sed -E 's/^URIs: *//; s/^deb (\[[^]]*\] )?//' | awk '{print $1}' | head -n 1)
+           | grep -v security | sed -E 's/^URIs: *//; s/^deb (\[[^]]*\] )?//' | awk '{print $1}' | head -n 1 || true)
 mirror=${mirror:-http://deb.debian.org/debian}
 
 readme_command() {  # readme_command N: the N-th ```sh block of the README (one command line)
