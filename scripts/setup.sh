@@ -14,6 +14,7 @@ packages=(
   doxygen
   python3-vtk9
   clang libclang-rt-14-dev libomp-dev valgrind
+  universal-ctags
 )
 missing=()
 for p in "${packages[@]}"; do
