@@ -2,7 +2,18 @@
 # Shared, so that Ceres, GSL, Arb and libquadmath stay private: a user links it, MPFR and GMP.
 add_library(kirchhoff_lib SHARED
   instantiations.cpp
-  solver.cpp
+  solver/pipeline.cpp
+  solver/stage_table.cpp
+  solver/validate_options.cpp
+  solver/summary.cpp
+  solver/rank.cpp
+  solver/simplex_stage.cpp
+  solver/ceres_stage.cpp
+  solver/polish_stage.cpp
+  solver/homotopy_stage.cpp
+  solver/multiple_shooting_stage.cpp
+  solver/restarts_stage.cpp
+  solver/shooting_baseline.cpp
   accuracy.cpp
   problem.cpp
   ivp_gsl.cpp

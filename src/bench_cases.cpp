@@ -126,10 +126,10 @@ void solve_paper_shooting(benchmark::State& state, const SolveOptions& options) 
 /// from the paper's start (computed once, outside the timing).
 void ceres_stage_double(benchmark::State& state) {
   const BoundaryProblem<double> problem(paper_problem_l10());
-  const SolveSummary<double> simplex = solve<double>(problem, problem, problem.start(), solve_options({Stage::Simplex}, 1e-12));
+  const SolveSummary<double> simplex = solve(problem, problem.start(), solve_options({Stage::Simplex}, 1e-12));
   const SolveOptions ceres = solve_options({Stage::Ceres}, 1e-12);
   for (auto _ : state) {
-    SolveSummary<double> summary = solve<double>(problem, problem, simplex.unknowns, ceres);
+    SolveSummary<double> summary = solve(problem, simplex.unknowns, ceres);
     if (summary.status != SolveStatus::Converged) {
       state.SkipWithError(("not converged: " + summary.BriefReport()).c_str());
       break;

@@ -527,7 +527,7 @@ TEST(ExtremesNearPole, ClampedLoadedSolvesWithTheForceWithinTheta) {
     options.stages = {Stage::Ceres, Stage::Polish};
     options.tolerance = 100 * std::numeric_limits<double>::epsilon() / theta;
     const BoundaryProblem<double> problem(force_near_d3<double>(theta));
-    const SolveSummary<double> summary = solve<double>(problem, problem, {0.3, 0.1}, options);
+    const SolveSummary<double> summary = solve(problem, {0.3, 0.1}, options);
     ASSERT_TRUE(summary.IsSolutionUsable()) << "theta = " << theta << ": " << summary.BriefReport();
     const RodSample<double> end = problem.ends(summary.unknowns).second;
     MpfrPrecisionGuard guard(256);

@@ -350,7 +350,7 @@ TEST(SolveJson, FrameOff1e13IsAdjustedAndReported) {
     const ProblemSpec spec = io::parse_problem_text(document.dump());
     const BoundaryProblem<double> problem(spec);
     const SolveSummary<double> summary =
-        solve<double>(problem, problem, problem.start(), spec.solver.options);
+        solve(problem, problem.start(), spec.solver.options);
     const nlohmann::ordered_json result = io::solve_result_json(problem, summary, many_digits(problem), 53, 0);
     EXPECT_EQ(result["status"], "converged");
     ASSERT_TRUE(result["warnings"].is_array());
@@ -408,7 +408,7 @@ TEST(SolveJson, StraightRodWithoutLoadIsReported) {
   const BoundaryProblem<double> problem(spec);
   SolveOptions options;
   options.stages = {Stage::Polish};
-  const SolveSummary<double> summary = solve<double>(problem, problem, problem.start(), options);
+  const SolveSummary<double> summary = solve(problem, problem.start(), options);
   ASSERT_EQ(summary.status, SolveStatus::Converged) << summary.BriefReport();
   const nlohmann::ordered_json result = io::solve_result_json(problem, summary, many_digits(problem), 53, 3);
   EXPECT_EQ(result["integrals"]["F"].get<double>(), 0.0);

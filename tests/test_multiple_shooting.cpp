@@ -49,11 +49,11 @@ TEST(MultipleShooting, ReachesThePapersRootsAtTenTwentyThirtyLikeSingleShooting)
     const ProblemSpec spec = paper_example(root.length, std::to_string(root.M3), std::to_string(root.P));
     const BoundaryProblem<double> problem(spec);
     const SolveSummary<double> single =
-        solve<double>(problem, problem, problem.start(), with_stages({Stage::Ceres, Stage::Polish}));
+        solve(problem, problem.start(), with_stages({Stage::Ceres, Stage::Polish}));
     ASSERT_TRUE(single.IsSolutionUsable()) << root.length;
     for (int k : {2, 4, 8}) {
       const SolveSummary<double> s =
-          solve<double>(problem, problem, problem.start(), with_stages({Stage::MultipleShooting, Stage::Polish}, k));
+          solve(problem, problem.start(), with_stages({Stage::MultipleShooting, Stage::Polish}, k));
       ASSERT_TRUE(s.IsSolutionUsable()) << root.length << " k " << k << ": " << s.BriefReport();
       ASSERT_EQ(s.stages[0].stage, Stage::MultipleShooting);
       EXPECT_GT(s.stages[0].evaluations, 2) << "the stage ran";
@@ -72,19 +72,19 @@ TEST(MultipleShooting, ReachesThePapersRootsAtTenTwentyThirtyLikeSingleShooting)
 TEST(MultipleShooting, NeverReportsASuccessItDidNotReach) {
   const BoundaryProblem<double> far(paper_example("20", "-2", "-2"));
   SolveOptions o = with_stages({Stage::MultipleShooting});
-  const SolveSummary<double> s = solve<double>(far, far, far.start(), o);
+  const SolveSummary<double> s = solve(far, far.start(), o);
   EXPECT_EQ(s.status, SolveStatus::NotConverged) << s.BriefReport();  // a local minimum (measured |r| 0.09)
   EXPECT_NE(s.stages[0].termination, Termination::Converged);
   EXPECT_GT(s.residual_norm, 1e-3);
   o.max_evaluations = 3;
-  const SolveSummary<double> budget = solve<double>(far, far, far.start(), o);
+  const SolveSummary<double> budget = solve(far, far.start(), o);
   EXPECT_EQ(budget.status, SolveStatus::NotConverged);
   EXPECT_EQ(budget.stages[0].termination, Termination::MaxEvaluations);
 
   const BoundaryProblem<double> near(paper_example("10", "-0.25833", "-0.37407"));
-  const SolveSummary<double> root = solve<double>(near, near, near.start(), with_stages({Stage::Ceres}));
+  const SolveSummary<double> root = solve(near, near.start(), with_stages({Stage::Ceres}));
   ASSERT_TRUE(root.IsSolutionUsable());
-  const SolveSummary<double> again = solve<double>(near, near, root.unknowns, with_stages({Stage::MultipleShooting}));
+  const SolveSummary<double> again = solve(near, root.unknowns, with_stages({Stage::MultipleShooting}));
   EXPECT_EQ(again.unknowns, root.unknowns);  // already at a root: not moved
   EXPECT_EQ(again.stages[0].message.rfind("already at a root", 0), 0u) << again.stages[0].message;
 }
@@ -107,7 +107,7 @@ TEST(MultipleShooting, RecoversTheLeftLoadsOfAGeneratedClampedRod) {
   for (double& v : start) v *= 1.1;
   for (int k : {2, 4}) {
     const SolveSummary<double> s =
-        solve<double>(problem, problem, start, with_stages({Stage::MultipleShooting, Stage::Polish}, k));
+        solve(problem, start, with_stages({Stage::MultipleShooting, Stage::Polish}, k));
     ASSERT_TRUE(s.IsSolutionUsable()) << "k " << k << ": " << s.BriefReport();
     for (std::size_t i = 0; i < loads.size(); ++i) EXPECT_NEAR(s.unknowns[i], loads[i], 1e-9) << "k " << k << " #" << i;
     EXPECT_LT(norm_of(shooting_residual(problem, s.unknowns)), 1e-9);
@@ -189,8 +189,8 @@ TEST(MultipleShootingProbe, DISABLED_OffTheRoots) {
         const BoundaryProblem<double> problem(
             paper_example(root.length, std::to_string(root.M3 + off), std::to_string(root.P - off)));
         const SolveSummary<double> s =
-            solve<double>(problem, problem, problem.start(), with_stages({Stage::MultipleShooting}, k));
-        const SolveSummary<double> c = solve<double>(problem, problem, problem.start(), with_stages({Stage::Ceres}));
+            solve(problem, problem.start(), with_stages({Stage::MultipleShooting}, k));
+        const SolveSummary<double> c = solve(problem, problem.start(), with_stages({Stage::Ceres}));
         std::printf("L %s off %.2f k %2d: multiple shooting %s (%.6f, %.6f) |r| %.2e, %d evaluations, rk8pd %.2e | "
                     "ceres %s (%.6f, %.6f) |r| %.2e\n",
                     root.length, off, k, to_string(s.status).c_str(), s.unknowns[0], s.unknowns[1], s.residual_norm,
@@ -212,9 +212,9 @@ TEST(MultipleShootingProbe, DISABLED_LongRods) {
         const BoundaryProblem<double> problem(paper_example(length, m3, p));
         SolveOptions o = with_stages({Stage::MultipleShooting, Stage::Polish}, k);
         o.tolerance = 1e-10;
-        const SolveSummary<double> s = solve<double>(problem, problem, problem.start(), o);
+        const SolveSummary<double> s = solve(problem, problem.start(), o);
         o.stages = {Stage::Ceres, Stage::Polish};
-        const SolveSummary<double> c = solve<double>(problem, problem, problem.start(), o);
+        const SolveSummary<double> c = solve(problem, problem.start(), o);
         std::printf("L %s off %.0e k %2d: multiple shooting + polish %s (%.9f, %.9f) |r| %.2e, %d evaluations | "
                     "ceres + polish %s (%.9f, %.9f) |r| %.2e\n",
                     length, off, k, to_string(s.status).c_str(), s.unknowns[0], s.unknowns[1], s.residual_norm,

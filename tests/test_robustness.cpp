@@ -119,7 +119,7 @@ std::map<ProblemKind, Tally> run_random_problems(const std::vector<Stage>& stage
       if (!spec) continue;
       ++t.posed;
       const BoundaryProblem<double> problem(*spec);
-      const SolveSummary<double> s = solve<double>(problem, problem, problem.start(), options);
+      const SolveSummary<double> s = solve(problem, problem.start(), options);
       if (s.status != SolveStatus::Converged) {
         if (std::getenv("KIRCHHOFF_ROBUSTNESS_VERBOSE") != nullptr && kind == ProblemKind::ClampedPosition) {
           std::printf("  %s\n", s.BriefReport().c_str());
@@ -224,12 +224,12 @@ TEST(Robustness, RestartsAreDeterministicAndOnlyRunAwayFromARoot) {
     if (!spec) continue;
     const BoundaryProblem<double> problem(*spec);
     options.stages = {Stage::Simplex, Stage::Ceres, Stage::Continuation};
-    if (solve<double>(problem, problem, problem.start(), options).status != SolveStatus::Converged) break;
+    if (solve(problem, problem.start(), options).status != SolveStatus::Converged) break;
   }
   const BoundaryProblem<double> problem(*spec);
   options.stages = SolveOptions{}.stages;
-  const SolveSummary<double> a = solve<double>(problem, problem, problem.start(), options);
-  const SolveSummary<double> b = solve<double>(problem, problem, problem.start(), options);
+  const SolveSummary<double> a = solve(problem, problem.start(), options);
+  const SolveSummary<double> b = solve(problem, problem.start(), options);
   ASSERT_EQ(a.status, SolveStatus::Converged) << a.BriefReport();
   EXPECT_EQ(a.unknowns, b.unknowns);
   ASSERT_EQ(a.stages.back().stage, Stage::Restarts);
@@ -238,12 +238,12 @@ TEST(Robustness, RestartsAreDeterministicAndOnlyRunAwayFromARoot) {
   EXPECT_LT(std::sqrt(std::inner_product(r.begin(), r.end(), r.begin(), 0.0)), 1e-7);
   // At the root: the stage leaves the unknowns alone.
   options.stages = {Stage::Restarts};
-  const SolveSummary<double> at_root = solve<double>(problem, problem, a.unknowns, options);
+  const SolveSummary<double> at_root = solve(problem, a.unknowns, options);
   EXPECT_EQ(at_root.unknowns, a.unknowns);
   EXPECT_EQ(at_root.stages[0].evaluations, 0);
   // A budget too small for one start: not converged, never a false success.
   options.restarts.max_evaluations = 1;
-  const SolveSummary<double> starved = solve<double>(problem, problem, problem.start(), options);
+  const SolveSummary<double> starved = solve(problem, problem.start(), options);
   EXPECT_NE(starved.status, SolveStatus::Converged);
   // Options named.
   EXPECT_EQ(stage_from_string("restarts"), Stage::Restarts);

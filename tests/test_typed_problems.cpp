@@ -37,8 +37,7 @@ Problem<double> scaled(double length, End right) {
 template <class T>
 SolveSummary<T> solve_typed(const Problem<T>& problem, const SolveOptions& options) {
   const BoundaryProblem<T> p(problem);
-  const Problem<double> as_double = problem;  // the double twin for the derivative stages
-  return solve<T>(p, BoundaryProblem<double>(as_double), p.start(), options);
+  return solve(p, p.start(), options);
 }
 
 /// The paper's example posed in code (physical units, EI = E pi r^4 / 4) solves to the same root,
@@ -115,7 +114,7 @@ TEST(TypedProblems, ClampedClampedInMpfr) {
                                                     V(to_double(right.d2[0]), to_double(right.d2[1]), to_double(right.d2[2]))},
                                  {}};
   const SolveSummary<Mpfr> s =
-      solve<Mpfr>(problem, BoundaryProblem<double>(p_double), problem.start(), ceres_polish(1e-70));
+      solve(problem, problem.start(), ceres_polish(1e-70));
   ASSERT_TRUE(s.IsSolutionUsable()) << s.BriefReport();
   for (int i = 0; i < 6; ++i) EXPECT_LT(to_double(abs(s.unknowns[i] - truth[i])), 1e-70) << left_load_names()[i];
 }

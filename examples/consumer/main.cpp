@@ -23,7 +23,7 @@ int main() {
   SolveOptions options;
   options.stages = {Stage::Ceres, Stage::Polish};
   const BoundaryProblem<double> problem(pinned_rod<double>());  // throws InvalidInput naming a field
-  const SolveSummary<double> s = solve<double>(problem, problem, problem.start(), options);
+  const SolveSummary<double> s = solve(problem, problem.start(), options);
   std::printf("%s\n", s.BriefReport().c_str());
   if (!s.IsSolutionUsable()) return 1;
   for (std::size_t j = 0; j < s.unknowns.size(); ++j)
@@ -38,7 +38,7 @@ int main() {
   options.stages = {Stage::Polish};
   options.tolerance = 1e-30;
   const SolveSummary<Mpfr> m =
-      solve<Mpfr>(precise, problem, std::vector<Mpfr>(s.unknowns.begin(), s.unknowns.end()), options);
+      solve(precise, std::vector<Mpfr>(s.unknowns.begin(), s.unknowns.end()), options);
   std::printf("%s\n", m.BriefReport().c_str());
   std::printf("  %s = %s\n", m.unknown_names[0].c_str(), to_decimal_string(m.unknowns[0]).c_str());
   return m.IsSolutionUsable() ? 0 : 1;

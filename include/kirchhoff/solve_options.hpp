@@ -34,10 +34,15 @@ enum class Stage {
   /// z = 1 of its unknowns, where Mz = M3).
   Restarts,
 };
-/// "simplex", "ceres", "polish", "continuation", "multiple-shooting", "restarts".
+/// Every stage, in the order of the stage table (src/solver/stage_table.cpp).
+const std::vector<Stage>& all_stages();
+/// The stage's name in a problem file and on the command line: "simplex", "ceres", "polish",
+/// "continuation", "multiple-shooting", "restarts".
 std::string to_string(Stage stage);
-/// Throws InvalidInput(field, ...) for a name other than simplex, ceres, polish, continuation,
-/// multiple-shooting, restarts.
+/// One line on what the stage does.
+std::string stage_description(Stage stage);
+/// The stage of that name (to_string); throws InvalidInput(field, ...) naming every stage for any
+/// other name.
 Stage stage_from_string(const std::string& name, const std::string& field = "solver.stages");
 
 /// Why a stage or a solve stopped.
@@ -89,8 +94,8 @@ struct ContinuationOptions {
 /// Stage::MultipleShooting.
 struct MultipleShootingOptions {
   /// Segments k of [0, L], each L / k long (1: single shooting, the ceres stage with its own
-  /// gate); at most kMaxSegments. Measured (README, "Multiple shooting"): 2 converged as many
-  /// basin-grid starts and random problems as 4 and 8, or more, at the least cost.
+  /// gate); at most kMaxSegments. 2 converges as many basin-grid starts and random problems as 4
+  /// or 8, at the least cost per evaluation.
   int segments = 2;
   static constexpr int kMaxSegments = 64;  ///< the largest `segments` accepted
   /// The stage runs only where |r| in double is above max(tolerance, at_root_tolerance): it never
@@ -119,9 +124,9 @@ struct PolishOptions {
 /// Options of a solve (a problem file's "solver" object): the stages and their constants, each
 /// with its default. validate() checks them; solve() calls it.
 struct SolveOptions {
-  /// Each at most once, in order. The default was measured best on basins of the paper's example
-  /// and on random problems (README, "Basins"): the local stages, then the length/right-end
-  /// homotopy where they failed, then restarts where that failed too.
+  /// Each at most once, in order. The default, the local stages, then the length/right-end
+  /// homotopy where they fail, then restarts where that fails too, converges the most starts of
+  /// the paper's example's basins and of random problems of the stage sets tried.
   std::vector<Stage> stages{Stage::Simplex, Stage::Ceres, Stage::Continuation, Stage::Restarts};
   double tolerance = 1e-12;     ///< target for the residual norm (scaled units)
   int max_evaluations = 5000;   ///< per stage, residual evaluations (a Jacobian counts as one)

@@ -1,14 +1,17 @@
 #pragma once
 /// \file
-/// The solve pipeline (paper Sec. 3, 4): stages chosen per problem, run in order on the unknowns
+/// The solve pipeline (paper Sec. 3, 4): stages chosen per problem (SolveOptions::stages), run in
+/// order on the unknowns. The local stages
 ///   simplex  Nelder-Mead on the paper's cost |r|^2/2 (GSL nmsimplex2 in double, the generic
-///            NelderMead below at any other precision);
+///            nelder_mead below at any other precision);
 ///   ceres    Levenberg-Marquardt on the residual vector with exact derivatives (ceres::Jet
 ///            through the templated closed form), always in double;
 ///   polish   Newton (minimum-norm Gauss-Newton steps) at the working precision, with a
 ///            central-difference Jacobian in that precision (step eps^(1/3); eps^(2/3) once a step
 ///            along it fails, for r that turns on a scale below eps^(1/3), as near the separatrix),
-///            until the residual stops falling.
+///            until the residual stops falling;
+/// and the fallbacks, each run only where the unknowns are not yet at a root: continuation (a
+/// homotopy from a short or straight rod), multiple-shooting and restarts (Stage).
 /// Options and termination reasons: solve_options.hpp. A SolveSummary (Ceres style) reports every
 /// stage with its termination; `Converged` is never set for a residual norm above the tolerance.
 
@@ -90,7 +93,19 @@ SolveSummary<T> solve(const ProblemSpec& spec) {
   return solve<T>(spec, spec.solver.options);
 }
 
-/// The same from an explicit start (in the order of problem.unknown_names()).
+/// Solves `problem` from `start` (in the order of problem.unknown_names()) at the working
+/// precision T. The stages that work in double solve the problem with every number rounded to
+/// double (its double twin, built here; for T = double the problem itself). Throws InvalidInput as
+/// solve(spec) does, and naming the field of a number beyond double's range.
+template <class T>
+SolveSummary<T> solve(const BoundaryProblem<T>& problem, const std::vector<T>& start, const SolveOptions& options);
+
+/// The same with the double twin given: the problem of the stages that work in double (ceres,
+/// continuation, multiple-shooting, restarts, a simplex followed by another stage). A problem read
+/// from a file passes BoundaryProblem<double>(spec), read from the same decimal text, as
+/// solve(spec) does: that twin is not always `problem` rounded to double (decimal -> T -> double
+/// rounds twice, and a physical rod's EI = E pi r^4 / 4 and b = 1 / (1 + nu) are computed in
+/// double), and a problem file's results are those of the twin read from its text.
 template <class T>
 SolveSummary<T> solve(const BoundaryProblem<T>& problem, const BoundaryProblem<double>& problem_double,
                       const std::vector<T>& start, const SolveOptions& options);

@@ -166,7 +166,7 @@ int run_paper(const PaperCommandOptions& options) {
     SolveOptions double_options;
     double_options.stages = {Stage::Simplex, Stage::Ceres};
     double_options.tolerance = 1e-12;
-    const SolveSummary<double> ours = solve<double>(problem, problem, start, double_options);
+    const SolveSummary<double> ours = solve(problem, start, double_options);
     all_converged = all_converged && ours.status == SolveStatus::Converged;
 
     // 256 bits: simplex, ceres, polish to 1e-70.
@@ -199,7 +199,7 @@ int run_paper(const PaperCommandOptions& options) {
     SolveOptions polish_options;
     polish_options.stages = {Stage::Ceres, Stage::Polish};
     polish_options.tolerance = 1e-12;
-    const SolveSummary<double> nearest = solve<double>(problem, problem, printed, polish_options);
+    const SolveSummary<double> nearest = solve(problem, printed, polish_options);
     const double nearest_distance = distance(nearest.unknowns, printed);
 
     // The shooting baseline from our solutions (Ceres only, rk8pd at 1e-12).

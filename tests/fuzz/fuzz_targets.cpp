@@ -182,9 +182,9 @@ SolveOptions short_solve_options(ByteSource& in) {
   SolveOptions options;
   const std::uint8_t stages = in.byte();
   options.stages.clear();
-  int bit = 0;
-  for (const Stage stage : {Stage::Simplex, Stage::Ceres, Stage::Continuation, Stage::Polish, Stage::Restarts})
-    if (stages & (1u << bit++)) options.stages.push_back(stage);
+  // Bit k < 7 selects the stage table's k-th stage (all_stages); bit 7 sets the tolerance below.
+  for (std::size_t k = 0; k < all_stages().size() && k < 7; ++k)
+    if (stages & (1u << k)) options.stages.push_back(all_stages()[k]);
   if (options.stages.empty()) options.stages = {Stage::Simplex, Stage::Ceres};
   options.max_evaluations = 1 + in.byte() % 16;
   // The restarts stage has a budget of its own (50000 by default): held to the same 16, or one
