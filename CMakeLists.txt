@@ -75,10 +75,24 @@ else()
   set(KIRCHHOFF_WARNINGS -Wall -Wextra -Wpedantic -Wno-psabi)
 endif()
 
+# The layers, bottom-up; each folder is one target and links only the folders above it here:
+#   library  include/kirchhoff + src   kirchhoff_lib (kirchhoff::kirchhoff), kirchhoff_binary128
+#   formats  formats/                  kirchhoff_formats: problem files, result JSON, PNG pictures
+#   drivers  ensembles/ precision/     kirchhoff_ensembles, kirchhoff_precision,
+#            bench/cases/              kirchhoff_bench_cases
+#   program  cli/                      kirchhoff_cli (build/kirchhoff)
+# then the tests, the fuzz targets and the benchmarks. scripts/check-layers.sh checks the order.
 add_subdirectory(src)
 if(KIRCHHOFF_BUILD_CLI)
+  add_subdirectory(formats)
   add_subdirectory(ensembles)
   add_subdirectory(precision)
+endif()
+if(KIRCHHOFF_BUILD_CLI OR KIRCHHOFF_BUILD_BENCH)
+  add_subdirectory(bench/cases)
+endif()
+if(KIRCHHOFF_BUILD_CLI)
+  add_subdirectory(cli)
 endif()
 if(KIRCHHOFF_BUILD_TESTS)
   enable_testing()

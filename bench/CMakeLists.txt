@@ -1,6 +1,6 @@
 find_package(benchmark REQUIRED)
 
-# The benchmark cases live in src/bench_cases.cpp (target kirchhoff_bench_cases), shared with
+# The benchmark cases are the target kirchhoff_bench_cases (bench/cases), shared with
 # `kirchhoff bench`.
 add_executable(kirchhoff_bench kirchhoff_bench.cpp)
 target_link_libraries(kirchhoff_bench PRIVATE kirchhoff_bench_cases)

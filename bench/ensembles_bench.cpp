@@ -1,8 +1,7 @@
 // Google Benchmark of the ensemble drivers: basin maps of the paper's example at L = 10 (a 32 x 32
 // grid over (M3, P) in [-2, 2]^2, double) for each strategy, on 1 and 2 threads. The counter
-// `starts_per_second` is the figure of issue 7 (goal: 13,000 starts/s for ceres alone on 2
-// cores, i.e. 256 x 256 starts in 5 s); the thread speed-up is the ratio of the two medians of the
-// same run. Usage: build/bench/ensembles_bench --benchmark_repetitions=5
+// `starts_per_second` is the rate that sizes a map: 13,000 starts/s (ceres alone on 2 cores) maps
+// 256 x 256 starts in 5 s; the thread speed-up is the ratio of the two medians of the same run. Usage: build/bench/ensembles_bench --benchmark_repetitions=5
 //   --benchmark_report_aggregates_only=true
 #include <string>
 #include <vector>

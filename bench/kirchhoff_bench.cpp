@@ -1,8 +1,8 @@
-// Google Benchmark binary: the same cases as `kirchhoff bench` (src/bench_cases.cpp), with the
+// Google Benchmark binary: the same cases as `kirchhoff bench` (bench/cases), with the
 // library's own command line (--benchmark_repetitions=10, --benchmark_format=json, ...).
 #include <benchmark/benchmark.h>
 
-#include "bench_cases.hpp"
+#include "bench_cases/bench_cases.hpp"
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);

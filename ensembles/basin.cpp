@@ -16,12 +16,12 @@
 
 #include "ensembles/continuation.hpp"
 #include "ensembles/output_file.hpp"
-#include "ensembles/table_text.hpp"
+#include "formats/plot_map.hpp"
+#include "formats/plot_rods.hpp"
 #include "kirchhoff/decimal.hpp"
 #include "kirchhoff/errors.hpp"
-#include "plot/plot_map.hpp"
-#include "plot/plot_rods.hpp"
-#include "scalar_dispatch.hpp"
+#include "kirchhoff/scalar_dispatch.hpp"
+#include "table_text.hpp"
 
 namespace kirchhoff::ensembles {
 

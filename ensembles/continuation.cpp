@@ -14,19 +14,19 @@
 
 #include "ensembles/output_file.hpp"
 #include "ensembles/runner.hpp"
-#include "ensembles/table_text.hpp"
-#include "ensembles/arclength.hpp"
+#include "formats/plot_rods.hpp"
+#include "kirchhoff/arclength.hpp"
 #include "kirchhoff/decimal.hpp"
 #include "kirchhoff/errors.hpp"
-#include "plot/plot_rods.hpp"
-#include "scalar_dispatch.hpp"
+#include "kirchhoff/scalar_dispatch.hpp"
+#include "table_text.hpp"
 
 namespace kirchhoff::ensembles {
 
 namespace {
 
 template <class T>
-using VectorT = detail::ArcVector<T>;
+using VectorT = ArcVector<T>;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
@@ -118,7 +118,7 @@ class Tracer {
         break;
       }
       ++attempts;
-      const typename detail::Arclength<T>::Step step = arc_.try_step(y, tau, h);
+      const typename Arclength<T>::Step step = arc_.try_step(y, tau, h);
       if (!step.accepted) {
         ++branch.rejected_steps;
         h /= 2;
@@ -154,7 +154,7 @@ class Tracer {
   }
 
  private:
-  using Correction = typename detail::Arclength<T>::Correction;
+  using Correction = typename Arclength<T>::Correction;
 
   T lambda_of(const std::vector<T>& y) const { return from_ + span_ * y[static_cast<std::size_t>(n_)]; }
 
@@ -282,9 +282,8 @@ class Tracer {
   int n_ = 0, m_ = 0;
   T from_{0}, span_{1}, tolerance_{0};
   int evaluations_ = 0, evaluations_reported_ = 0;  ///< the first solve's; arc_ counts the rest
-  detail::Arclength<T> arc_{[this](const std::vector<T>& y, std::vector<T>& r) { return residual_y(y, r); }, m_,
-                            tolerance_, detail::ArclengthOptions{options_.max_corrector_iterations,
-                                                                 options_.max_correction, options_.max_turn}};
+  Arclength<T> arc_{[this](const std::vector<T>& y, std::vector<T>& r) { return residual_y(y, r); }, m_, tolerance_,
+                    ArclengthOptions{options_.max_corrector_iterations, options_.max_correction, options_.max_turn}};
   std::vector<const Decimal*> crossed_;  ///< requested values that got their row
   std::function<double()> seconds_;
 };

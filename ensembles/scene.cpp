@@ -11,11 +11,11 @@
 #include <type_traits>
 
 #include "ensembles/output_file.hpp"
-#include "ensembles/table_text.hpp"
-#include "io/problem_io.hpp"
+#include "formats/plot_3d.hpp"
+#include "formats/problem_io.hpp"
 #include "kirchhoff/errors.hpp"
-#include "plot/plot_3d.hpp"
-#include "scalar_dispatch.hpp"
+#include "kirchhoff/scalar_dispatch.hpp"
+#include "table_text.hpp"
 
 namespace kirchhoff::ensembles {
 

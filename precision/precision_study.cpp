@@ -12,8 +12,8 @@
 
 #include "kirchhoff/accuracy.hpp"
 #include "kirchhoff/decimal.hpp"
+#include "kirchhoff/scalar_dispatch.hpp"
 #include "kirchhoff/solver.hpp"
-#include "scalar_dispatch.hpp"
 
 namespace kirchhoff::precision {
 

@@ -1,28 +1,14 @@
-// Problem kinds: names, unknowns, Decimal from a double. Everything about a kind comes from its
+// Problem kinds: names and unknowns. Everything about a kind comes from its
 // type in problem.hpp, reached through right_end_of_kind.
 #include "kirchhoff/problem.hpp"
 
 #include <algorithm>
 #include <array>
-#include <charconv>
 #include <utility>
 
 #include "kirchhoff/errors.hpp"
 
 namespace kirchhoff {
-
-namespace {
-
-/// Shortest decimal text that reads back as exactly `v`.
-std::string shortest_round_trip(double v) {
-  std::array<char, 64> buffer{};
-  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), v);
-  return std::string(buffer.data(), result.ptr);
-}
-
-}  // namespace
-
-Decimal::Decimal(double v) : text(shortest_round_trip(v)), value(v) {}
 
 std::array<ProblemKind, kNumProblemKinds> all_problem_kinds() {
   std::array<ProblemKind, kNumProblemKinds> kinds{};

@@ -21,7 +21,7 @@
 #include "kirchhoff/decimal.hpp"
 #include "kirchhoff/errors.hpp"
 #include "kirchhoff/paper_example.hpp"
-#include "scalar_dispatch.hpp"
+#include "kirchhoff/scalar_dispatch.hpp"
 #include "support/program.hpp"
 
 namespace kirchhoff::ensembles {

@@ -24,7 +24,7 @@
 #include "ensembles/output_file.hpp"
 #include "ensembles/runner.hpp"
 #include "support/program.hpp"
-#include "io/problem_io.hpp"
+#include "formats/problem_io.hpp"
 #include "kirchhoff/paper_example.hpp"
 
 namespace kirchhoff::ensembles {

@@ -21,7 +21,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "io/problem_io.hpp"
+#include "formats/problem_io.hpp"
 #include "kirchhoff/accuracy.hpp"
 #include "kirchhoff/boundary.hpp"
 #include "kirchhoff/closed_form.hpp"

@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
-#include "io/problem_io.hpp"
-#include "io/result_json.hpp"
-#include "io/solve_json.hpp"
+#include "formats/problem_io.hpp"
+#include "formats/result_json.hpp"
+#include "formats/solve_json.hpp"
 #include "kirchhoff/binary128.hpp"
 #include "kirchhoff/decimal.hpp"
 

@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "ensembles/basin.hpp"
-#include "io/problem_io.hpp"
+#include "formats/problem_io.hpp"
 #include "kirchhoff/boundary.hpp"
 #include "kirchhoff/paper_example.hpp"
 #include "kirchhoff/solver.hpp"

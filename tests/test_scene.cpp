@@ -6,7 +6,7 @@
 #include <string>
 
 #include "ensembles/scene.hpp"
-#include "io/problem_io.hpp"
+#include "formats/problem_io.hpp"
 #include "kirchhoff/errors.hpp"
 
 namespace kirchhoff::ensembles {

@@ -2,7 +2,7 @@
 /// \file
 /// Boundary conditions as residual vectors over named unknowns (paper Sec. 3), one interface for
 /// every kind of problem.hpp. A BoundaryProblem<D> is built from a typed Problem<D> (or a
-/// ProblemSpec, converted by to_problem), validates it naming the field, and holds the data in the
+/// Problem<Decimal>, converted by to_problem), validates it naming the field, and holds the data in the
 /// working scalar D (scaled units: forces and moments divided by EI); residual<S>() evaluates in
 /// S = D or in ceres::Jet<D, N> for exact derivatives. Each kind's start, placement and residual
 /// is one model class below (detail::LoadedModel, ...), selected by the problem's right end.
@@ -524,7 +524,7 @@ class BoundaryProblem {
   /// orthonormal pairs at the precision of D (frame_adjustment() says by how much).
   explicit BoundaryProblem(const Problem<D>& problem);
   /// A problem from a file: every number converted to D from its decimal text (to_problem).
-  explicit BoundaryProblem(const ProblemSpec& spec) : BoundaryProblem(to_problem<D>(spec)) {}
+  explicit BoundaryProblem(const Problem<Decimal>& spec) : BoundaryProblem(to_problem<D>(spec)) {}
 
   /// The problem as posed (units of the problem, frames as given).
   const Problem<D>& problem() const { return problem_; }

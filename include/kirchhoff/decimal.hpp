@@ -1,7 +1,8 @@
 #pragma once
 /// \file
-/// Conversions between a `Decimal` (a number as written in a problem file) and the scalar types
-/// of scalar.hpp, so that a run at any precision receives and reports every digit.
+/// A number as written in a problem file (`Decimal`: its decimal text and its double rounding) and
+/// its conversions to and from the scalar types of scalar.hpp, so that a run at any precision
+/// receives and reports every digit.
 ///
 /// to_scalar<T>: double and long double are read from the text with std::from_chars (correctly
 /// rounded, independent of the locale); Binary128 through quadmath's strtoflt128; Mpfr through
@@ -12,8 +13,6 @@
 /// to_decimal_string<T>: double, long double: the shortest text that reads back exactly;
 /// Binary128: 36 significant digits (max_digits10); Mpfr: 1 + ceil(p log10 2) significant digits
 /// for the number's precision p (mpfr_get_str_ndigits: enough to read back exactly).
-///
-/// to_problem<T>, to_rod<T>: a problem or rod as written in a file, in T (the file's units kept).
 
 #include <array>
 #include <charconv>
@@ -21,12 +20,24 @@
 #include <limits>
 #include <string>
 #include <type_traits>
+#include <utility>
 
-#include "kirchhoff/errors.hpp"
-#include "kirchhoff/problem.hpp"
 #include "kirchhoff/scalar.hpp"
 
 namespace kirchhoff {
+
+/// A number as written in the input: decimal text and its double rounding.
+struct Decimal {
+  std::string text;  ///< as written (empty when built from a double)
+  double value = 0;  ///< the double nearest to text
+  Decimal() = default;
+  /// From a double: its shortest decimal text that reads back exactly.
+  Decimal(double v);  // NOLINT: implicit from double is the common case in code and tests
+  /// Text and its double rounding, as the reader makes them.
+  Decimal(std::string t, double v) : text(std::move(t)), value(v) {}
+};
+/// A vector as written in the input.
+using Decimal3 = std::array<Decimal, 3>;
 
 namespace detail {
 
@@ -54,6 +65,8 @@ std::string shortest_to_chars(const T& x) {
 }
 
 }  // namespace detail
+
+inline Decimal::Decimal(double v) : text(detail::shortest_to_chars(v)), value(v) {}
 
 /// The number `d` in the scalar type T, from its decimal text (see the file comment).
 template <class T>
@@ -86,62 +99,10 @@ std::string to_decimal_string(const T& x) {
   }
 }
 
+/// The vector `v` in the scalar type T, component by component (to_scalar).
 template <class T>
 Vec3<T> to_vec3(const Decimal3& v) {
   return Vec3<T>(to_scalar<T>(v[0]), to_scalar<T>(v[1]), to_scalar<T>(v[2]));
-}
-
-/// The rod in T. A physical rod: EI = E pi r^4 / 4 (the second moment of area of a circular
-/// section; pi r^4 / 2 as printed in the paper does not reproduce Table 1: f1 at the start is 5.115
-/// with it, 5.091 with pi r^4 / 4) and b = 1 / (1 + nu). Throws InvalidInput naming the material
-/// field outside its range (E > 0, -1 < nu <= 1/2, r > 0).
-template <class T>
-Rod<T> to_rod(const RodSpec& rod) {
-  Rod<T> out{to_scalar<T>(rod.length), T(1), T(1)};
-  if (!rod.physical()) {
-    out.twist_ratio = to_scalar<T>(*rod.twist_ratio);
-    return out;
-  }
-  if (!rod.young_modulus || !rod.poisson_ratio || !rod.radius)
-    throw InvalidInput("rod", "needs twist_ratio (scaled rod) or young_modulus, poisson_ratio and radius");
-  const T E = to_scalar<T>(*rod.young_modulus), nu = to_scalar<T>(*rod.poisson_ratio), r = to_scalar<T>(*rod.radius);
-  if (!(E > 0)) throw InvalidInput("rod.young_modulus", "must be > 0, got " + rod.young_modulus->text);
-  if (!(nu > -1 && nu <= T(0.5)))
-    throw InvalidInput("rod.poisson_ratio", "must be in (-1, 0.5], got " + rod.poisson_ratio->text);
-  if (!(r > 0)) throw InvalidInput("rod.radius", "must be > 0, got " + rod.radius->text);
-  out.twist_ratio = 1 / (1 + nu);
-  out.bending_stiffness = E * ScalarTraits<T>::pi() * r * r * r * r / 4;
-  return out;
-}
-
-namespace detail {
-template <class T>
-T convert_number(const Decimal& d) {
-  return to_scalar<T>(d);
-}
-template <class T>
-Vec3<T> convert_number(const Decimal3& v) {
-  return to_vec3<T>(v);
-}
-/// The same right end with every field converted to T.
-template <class T, template <class> class End>
-End<T> convert_end(const End<Decimal>& end) {
-  End<T> out;
-  std::apply([&](auto&... to) { std::apply([&](const auto&... from) { ((to = convert_number<T>(from)), ...); }, end.tie()); },
-             out.tie());
-  return out;
-}
-}  // namespace detail
-
-/// The problem in T: every number from its decimal text at the precision of T.
-template <class T>
-Problem<T> to_problem(const Problem<Decimal>& spec) {
-  Problem<T> out;
-  out.rod = to_rod<T>(spec.rod);
-  out.left = {to_vec3<T>(spec.left.position), to_vec3<T>(spec.left.d1), to_vec3<T>(spec.left.d2)};
-  out.right = std::visit([](const auto& end) { return RightEnd<T>(detail::convert_end<T>(end)); }, spec.right);
-  for (const auto& [name, value] : spec.start) out.start[name] = to_scalar<T>(value);
-  return out;
 }
 
 }  // namespace kirchhoff

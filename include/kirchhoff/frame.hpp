@@ -9,8 +9,8 @@
 #include <bit>
 #include <string>
 
+#include "kirchhoff/decimal.hpp"
 #include "kirchhoff/errors.hpp"
-#include "kirchhoff/problem.hpp"
 #include "kirchhoff/scalar.hpp"
 
 namespace kirchhoff {

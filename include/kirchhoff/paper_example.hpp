@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "kirchhoff/problem.hpp"
+#include "kirchhoff/problem_spec.hpp"
 
 namespace kirchhoff {
 

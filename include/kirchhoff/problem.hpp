@@ -5,11 +5,12 @@
 /// the models in boundary.hpp give its start, placement and residual.
 ///
 /// A problem is templated on its number type N:
-///   Problem<T>   posed in code, in a scalar T (double, Mpfr, ...), vectors Vec3<T>;
-///   ProblemSpec  as written in a file: every number a Decimal (its decimal text and its double
-///                rounding, so that an MPFR run receives every digit), vectors Decimal3.
-/// decimal.hpp converts a ProblemSpec to a Problem<T>; BoundaryProblem<T> validates a Problem<T>
-/// (validate_problem: every number finite, frames orthonormal, ... with the field named).
+///   Problem<T>        posed in code, in a scalar T (double, Mpfr, ...), vectors Vec3<T>;
+///   Problem<Decimal>  as written in a file: every number a Decimal (decimal.hpp: its decimal text
+///                     and its double rounding, so that an MPFR run receives every digit), vectors
+///                     Decimal3; problem_spec.hpp pairs it with the file's solver settings.
+/// to_problem converts a Problem<Decimal> to a Problem<T>; BoundaryProblem<T> validates a
+/// Problem<T> (validate_problem: every number finite, frames orthonormal, ... with the field named).
 /// Vectors are in the global frame and in the units of the problem (physical units for a rod
 /// given by its material, scaled units: forces and moments over EI, when EI = 1).
 
@@ -24,23 +25,11 @@
 #include <variant>
 #include <vector>
 
+#include "kirchhoff/decimal.hpp"
+#include "kirchhoff/errors.hpp"
 #include "kirchhoff/scalar.hpp"
-#include "kirchhoff/solve_options.hpp"
 
 namespace kirchhoff {
-
-/// A number as written in the input: decimal text and its double rounding.
-struct Decimal {
-  std::string text;  ///< as written (empty when built from a double)
-  double value = 0;  ///< the double nearest to text
-  Decimal() = default;
-  /// From a double: its shortest decimal text that reads back exactly.
-  Decimal(double v);  // NOLINT: implicit from double is the common case in code and tests
-  /// Text and its double rounding, as the reader makes them.
-  Decimal(std::string t, double v) : text(std::move(t)), value(v) {}
-};
-/// A vector as written in the input.
-using Decimal3 = std::array<Decimal, 3>;
 
 /// The vector type of the number type N: Decimal3 for Decimal, else Vec3<N>.
 template <class N>
@@ -219,31 +208,6 @@ struct Problem {
   ProblemKind kind() const { return static_cast<ProblemKind>(right.index()); }
 };
 
-/// The "solver" of a problem file: the pipeline's options and the working precision.
-struct SolverSpec {
-  SolveOptions options;     ///< the pipeline
-  int precision_bits = 53;  ///< 53 double, 64 long double, 113 binary128, else MPFR
-};
-
-/// A problem as read from a file, with its solver settings.
-struct ProblemSpec : Problem<Decimal> {
-  SolverSpec solver;  ///< the file's "solver" object
-};
-
-/// A closed-form evaluation ("kind": "closed-form"): scaled integrals and initial angles.
-struct ClosedFormSpec {
-  RodSpec rod;                ///< the rod (its b)
-  Decimal F;                  ///< |force|, scaled
-  Decimal Mz;                 ///< moment along the force, scaled
-  Decimal M3;                 ///< twisting moment, scaled
-  Decimal P;                  ///< beta'(0)
-  Decimal z0;                 ///< cos beta(0)
-  Decimal alpha0;             ///< alpha(0), radians
-  Decimal gamma0;             ///< gamma(0), radians
-  std::vector<Decimal> s;     ///< arc lengths to evaluate at
-  int precision_bits = 53;    ///< as in SolverSpec
-};
-
 /// The kind's name in a problem file ("clamped-loaded", ...).
 std::string to_string(ProblemKind kind);
 
@@ -254,5 +218,60 @@ const std::vector<std::string>& unknown_names(ProblemKind kind, bool degenerate 
 std::vector<std::string> start_names(ProblemKind kind);
 /// Throws InvalidInput("kind", ...) for an unknown name.
 ProblemKind problem_kind_from_string(const std::string& name);
+
+// --- a problem as written in a file, converted to a scalar T ---
+
+/// The rod in T. A physical rod: EI = E pi r^4 / 4 (the second moment of area of a circular
+/// section; pi r^4 / 2 as printed in the paper does not reproduce Table 1: f1 at the start is 5.115
+/// with it, 5.091 with pi r^4 / 4) and b = 1 / (1 + nu). Throws InvalidInput naming the material
+/// field outside its range (E > 0, -1 < nu <= 1/2, r > 0).
+template <class T>
+Rod<T> to_rod(const RodSpec& rod) {
+  Rod<T> out{to_scalar<T>(rod.length), T(1), T(1)};
+  if (!rod.physical()) {
+    out.twist_ratio = to_scalar<T>(*rod.twist_ratio);
+    return out;
+  }
+  if (!rod.young_modulus || !rod.poisson_ratio || !rod.radius)
+    throw InvalidInput("rod", "needs twist_ratio (scaled rod) or young_modulus, poisson_ratio and radius");
+  const T E = to_scalar<T>(*rod.young_modulus), nu = to_scalar<T>(*rod.poisson_ratio), r = to_scalar<T>(*rod.radius);
+  if (!(E > 0)) throw InvalidInput("rod.young_modulus", "must be > 0, got " + rod.young_modulus->text);
+  if (!(nu > -1 && nu <= T(0.5)))
+    throw InvalidInput("rod.poisson_ratio", "must be in (-1, 0.5], got " + rod.poisson_ratio->text);
+  if (!(r > 0)) throw InvalidInput("rod.radius", "must be > 0, got " + rod.radius->text);
+  out.twist_ratio = 1 / (1 + nu);
+  out.bending_stiffness = E * ScalarTraits<T>::pi() * r * r * r * r / 4;
+  return out;
+}
+
+namespace detail {
+template <class T>
+T convert_number(const Decimal& d) {
+  return to_scalar<T>(d);
+}
+template <class T>
+Vec3<T> convert_number(const Decimal3& v) {
+  return to_vec3<T>(v);
+}
+/// The same right end with every field converted to T.
+template <class T, template <class> class End>
+End<T> convert_end(const End<Decimal>& end) {
+  End<T> out;
+  std::apply([&](auto&... to) { std::apply([&](const auto&... from) { ((to = convert_number<T>(from)), ...); }, end.tie()); },
+             out.tie());
+  return out;
+}
+}  // namespace detail
+
+/// The problem in T: every number from its decimal text at the precision of T.
+template <class T>
+Problem<T> to_problem(const Problem<Decimal>& spec) {
+  Problem<T> out;
+  out.rod = to_rod<T>(spec.rod);
+  out.left = {to_vec3<T>(spec.left.position), to_vec3<T>(spec.left.d1), to_vec3<T>(spec.left.d2)};
+  out.right = std::visit([](const auto& end) { return RightEnd<T>(detail::convert_end<T>(end)); }, spec.right);
+  for (const auto& [name, value] : spec.start) out.start[name] = to_scalar<T>(value);
+  return out;
+}
 
 }  // namespace kirchhoff

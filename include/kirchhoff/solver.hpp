@@ -20,6 +20,7 @@
 
 #include "kirchhoff/boundary.hpp"
 #include "kirchhoff/problem.hpp"
+#include "kirchhoff/problem_spec.hpp"
 #include "kirchhoff/scalar.hpp"
 #include "kirchhoff/shooting.hpp"
 #include "kirchhoff/solve_options.hpp"

@@ -5,7 +5,7 @@
 # scripts/check-reliability.sh builds and runs them on the seeds of make_seeds.py.
 add_library(kirchhoff_fuzz_targets STATIC fuzz_targets.cpp)
 target_include_directories(kirchhoff_fuzz_targets PUBLIC ${PROJECT_SOURCE_DIR}/tests)
-target_link_libraries(kirchhoff_fuzz_targets PUBLIC kirchhoff_io kirchhoff_ensembles)
+target_link_libraries(kirchhoff_fuzz_targets PUBLIC kirchhoff_formats kirchhoff_ensembles)
 target_compile_options(kirchhoff_fuzz_targets PRIVATE ${KIRCHHOFF_WARNINGS})
 
 if(KIRCHHOFF_FUZZ)

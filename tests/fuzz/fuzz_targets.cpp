@@ -8,7 +8,7 @@
 
 #include "ensembles/scene.hpp"
 #include "fuzz/byte_source.hpp"
-#include "io/problem_io.hpp"
+#include "formats/problem_io.hpp"
 #include "kirchhoff/boundary.hpp"
 #include "kirchhoff/closed_form.hpp"
 #include "kirchhoff/solver.hpp"

@@ -4,7 +4,7 @@
 #include <string>
 
 #include "kirchhoff/errors.hpp"
-#include "kirchhoff/problem.hpp"
+#include "kirchhoff/problem_spec.hpp"
 #include "kirchhoff/solve_options.hpp"
 
 namespace kirchhoff::test {
