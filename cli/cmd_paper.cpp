@@ -12,6 +12,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -19,10 +20,10 @@
 #include "cli_support.hpp"
 #include "commands.hpp"
 #include "ensembles/basin.hpp"
+#include "formats/plot_rods.hpp"
 #include "formats/solve_json.hpp"
 #include "kirchhoff/paper_example.hpp"
 #include "kirchhoff/solver.hpp"
-#include "formats/plot_rods.hpp"
 
 namespace kirchhoff::cli {
 
@@ -145,135 +146,172 @@ std::vector<DrawnRod> equilibria_of(const ProblemSpec& spec, const BoundaryProbl
   return drawn;
 }
 
-int run_paper(const PaperCommandOptions& options) {
-  nlohmann::ordered_json columns = nlohmann::ordered_json::array();
-  std::vector<std::vector<std::string>> rows;  // text table: label, then one cell per L
-  const auto row = [&](const std::string& label) -> std::vector<std::string>& {
-    for (auto& r : rows)
+/// The 256-bit solve of a column (simplex, ceres, polish to 1e-70) as reported.
+struct Mpfr256Solve {
+  nlohmann::ordered_json json;          ///< summary_json, with "difference_from_double"
+  std::vector<double> unknowns;         ///< rounded to double
+  std::string m3, p;                    ///< 30 significant digits
+  std::string status, residual_norm, evaluations;
+  double seconds = 0;
+};
+
+Mpfr256Solve solve_at_256_bits(const ProblemSpec& spec, const BoundaryProblem<double>& problem,
+                               const std::vector<double>& ours) {
+  Mpfr256Solve out;
+  MpfrPrecisionGuard precision(256);
+  const BoundaryProblem<Mpfr> problem_mpfr(spec);
+  SolveOptions mpfr_options;
+  mpfr_options.stages = {Stage::Simplex, Stage::Ceres, Stage::Polish};
+  mpfr_options.tolerance = 1e-70;
+  const SolveSummary<Mpfr> s = solve<Mpfr>(problem_mpfr, problem, problem_mpfr.start(), mpfr_options);
+  out.json = summary_json(problem_mpfr, s, problem_mpfr.start());
+  for (const Mpfr& v : s.unknowns) out.unknowns.push_back(to_double(v));
+  const auto digits = [](const Mpfr& v) { return v.str(30, std::ios_base::scientific); };
+  out.m3 = digits(s.unknowns[0]);
+  out.p = digits(s.unknowns[1]);
+  out.status = to_string(s.status);
+  out.residual_norm = fmt(to_double(s.residual_norm), "%.3e");
+  out.evaluations = stage_evaluations(s.stages);
+  out.seconds = s.seconds;
+  out.json["difference_from_double"] = distance(out.unknowns, ours);
+  return out;
+}
+
+/// Everything computed for one column of Table 1.
+struct ColumnSolves {
+  std::vector<double> start;        ///< the paper's start
+  SolveSummary<double> ours;        ///< simplex, ceres to 1e-12 in double
+  Mpfr256Solve mpfr;                ///< at 256 bits
+  double printed_norm = 0;          ///< |r| at the paper's printed end value
+  SolveSummary<double> nearest;     ///< the root nearest to it (ceres, polish from it)
+  double nearest_distance = 0;      ///< |nearest - printed|
+  SolveSummary<double> shoot;       ///< the shooting baseline from ours
+  SolveSummary<double> shoot_mpfr;  ///< the shooting baseline from the 256-bit root
+  double shoot_diff = 0, shoot_mpfr_diff = 0;  ///< |shooting - its start|
+};
+
+ColumnSolves solve_column(const PaperColumn& c, const ProblemSpec& spec, const BoundaryProblem<double>& problem) {
+  ColumnSolves r;
+  r.start = problem.start();
+  SolveOptions double_options;
+  double_options.stages = {Stage::Simplex, Stage::Ceres};
+  double_options.tolerance = 1e-12;
+  r.ours = solve<double>(problem, problem, r.start, double_options);
+  r.mpfr = solve_at_256_bits(spec, problem, r.ours.unknowns);
+
+  // The paper's printed end value: is it a root? And the root nearest to it.
+  const std::vector<double> printed{std::stod(c.end_m3), std::stod(c.end_p)};
+  r.printed_norm = std::sqrt(2 * problem.cost(printed));
+  SolveOptions polish_options;
+  polish_options.stages = {Stage::Ceres, Stage::Polish};
+  polish_options.tolerance = 1e-12;
+  r.nearest = solve<double>(problem, problem, printed, polish_options);
+  r.nearest_distance = distance(r.nearest.unknowns, printed);
+
+  // The shooting baseline from our solutions (Ceres only, rk8pd at 1e-12).
+  SolveOptions shooting_options;
+  shooting_options.stages = {Stage::Ceres};
+  shooting_options.tolerance = 1e-12;
+  Rk8pdOptions ivp;
+  ivp.rel_tol = 1e-12;
+  r.shoot = solve_by_shooting(problem, r.ours.unknowns, shooting_options, ivp);
+  r.shoot_mpfr = solve_by_shooting(problem, r.mpfr.unknowns, shooting_options, ivp);
+  r.shoot_diff = distance(r.shoot.unknowns, r.ours.unknowns);
+  r.shoot_mpfr_diff = distance(r.shoot_mpfr.unknowns, r.mpfr.unknowns);
+  return r;
+}
+
+/// A shooting solve beside the root it started from.
+nlohmann::ordered_json shooting_json(const SolveSummary<double>& shoot, double difference) {
+  return {{"status", to_string(shoot.status)},
+          {"unknowns", {{"M3", shoot.unknowns[0]}, {"P", shoot.unknowns[1]}}},
+          {"residual_norm", shoot.residual_norm},
+          {"difference", difference}};
+}
+
+nlohmann::ordered_json column_json(const PaperColumn& c, const BoundaryProblem<double>& problem, const ColumnSolves& r) {
+  return {{"L", c.length_value},
+          {"start", {{"M3", r.start[0]}, {"P", r.start[1]}}},
+          {"cost_at_start_with_P_negated", problem.cost({r.start[0], -r.start[1]})},
+          {"paper", {{"cost_at_start", c.start_cost},
+                     {"end", {{"M3", std::stod(c.end_m3)}, {"P", std::stod(c.end_p)}}},
+                     {"evaluations", c.evaluations},
+                     {"seconds", c.seconds}}},
+          {"double", summary_json(problem, r.ours, r.start)},
+          {"mpfr256", r.mpfr.json},
+          {"paper_end", {{"residual_norm", r.printed_norm},
+                         {"nearest_root", {{"status", to_string(r.nearest.status)},
+                                           {"M3", r.nearest.unknowns[0]},
+                                           {"P", r.nearest.unknowns[1]},
+                                           {"residual_norm", r.nearest.residual_norm},
+                                           {"distance", r.nearest_distance}}}}},
+          {"shooting", {{"double", shooting_json(r.shoot, r.shoot_diff)},
+                        {"mpfr256", shooting_json(r.shoot_mpfr, r.shoot_mpfr_diff)}}}};
+}
+
+/// The text table: one row per label (in order of first use), one cell per L.
+class TextTable {
+ public:
+  /// The row of `label`, added at the end if new.
+  std::vector<std::string>& row(const std::string& label) {
+    for (auto& r : rows_)
       if (r[0] == label) return r;
-    rows.push_back({label});
-    return rows.back();
-  };
-  std::vector<DrawnRod> curves;
-  bool all_converged = true;
-
-  for (const PaperColumn& c : kTable1) {
-    const int column_index = static_cast<int>(&c - kTable1);
-    const ProblemSpec spec = paper_spec(c);
-    const BoundaryProblem<double> problem(spec);
-    const std::vector<double> start = problem.start();
-
-    SolveOptions double_options;
-    double_options.stages = {Stage::Simplex, Stage::Ceres};
-    double_options.tolerance = 1e-12;
-    const SolveSummary<double> ours = solve<double>(problem, problem, start, double_options);
-    all_converged = all_converged && ours.status == SolveStatus::Converged;
-
-    // 256 bits: simplex, ceres, polish to 1e-70.
-    nlohmann::ordered_json mpfr_json;
-    std::vector<double> mpfr_unknowns;
-    std::string mpfr_m3, mpfr_p, mpfr_status, mpfr_norm, mpfr_evals;
-    double mpfr_seconds = 0;
-    {
-      MpfrPrecisionGuard precision(256);
-      const BoundaryProblem<Mpfr> problem_mpfr(spec);
-      SolveOptions mpfr_options;
-      mpfr_options.stages = {Stage::Simplex, Stage::Ceres, Stage::Polish};
-      mpfr_options.tolerance = 1e-70;
-      const SolveSummary<Mpfr> s = solve<Mpfr>(problem_mpfr, problem, problem_mpfr.start(), mpfr_options);
-      mpfr_json = summary_json(problem_mpfr, s, problem_mpfr.start());
-      for (const Mpfr& v : s.unknowns) mpfr_unknowns.push_back(to_double(v));
-      const auto digits = [](const Mpfr& v) { return v.str(30, std::ios_base::scientific); };
-      mpfr_m3 = digits(s.unknowns[0]);
-      mpfr_p = digits(s.unknowns[1]);
-      mpfr_status = to_string(s.status);
-      mpfr_norm = fmt(to_double(s.residual_norm), "%.3e");
-      mpfr_evals = stage_evaluations(s.stages);
-      mpfr_seconds = s.seconds;
-      mpfr_json["difference_from_double"] = distance(mpfr_unknowns, ours.unknowns);
+    rows_.push_back({label});
+    return rows_.back();
+  }
+  /// The heading, then the rows with each column padded to its widest cell.
+  void print(std::ostream& out) const {
+    std::vector<std::size_t> widths(4, 0);
+    for (const auto& r : rows_)
+      for (std::size_t i = 0; i < r.size(); ++i) widths[i] = std::max(widths[i], r[i].size());
+    const std::size_t label_width = widths[0];
+    out << "Shu & Weber Table 1 (human hair, clamped-loaded): the paper's printed values beside ours\n";
+    for (const auto& r : rows_) {
+      std::string line = r[0] + std::string(label_width - r[0].size(), ' ');
+      for (std::size_t i = 1; i < r.size(); ++i) line += "  " + r[i] + std::string(widths[i] - r[i].size(), ' ');
+      out << line << '\n';
     }
-
-    // The paper's printed end value: is it a root? And the root nearest to it.
-    const std::vector<double> printed{std::stod(c.end_m3), std::stod(c.end_p)};
-    const double printed_norm = std::sqrt(2 * problem.cost(printed));
-    SolveOptions polish_options;
-    polish_options.stages = {Stage::Ceres, Stage::Polish};
-    polish_options.tolerance = 1e-12;
-    const SolveSummary<double> nearest = solve<double>(problem, problem, printed, polish_options);
-    const double nearest_distance = distance(nearest.unknowns, printed);
-
-    // The shooting baseline from our solutions (Ceres only, rk8pd at 1e-12).
-    SolveOptions shooting_options;
-    shooting_options.stages = {Stage::Ceres};
-    shooting_options.tolerance = 1e-12;
-    Rk8pdOptions ivp;
-    ivp.rel_tol = 1e-12;
-    const SolveSummary<double> shoot = solve_by_shooting(problem, ours.unknowns, shooting_options, ivp);
-    const SolveSummary<double> shoot_mpfr = solve_by_shooting(problem, mpfr_unknowns, shooting_options, ivp);
-    const double shoot_diff = distance(shoot.unknowns, ours.unknowns);
-    const double shoot_mpfr_diff = distance(shoot_mpfr.unknowns, mpfr_unknowns);
-
-    for (DrawnRod& rod : equilibria_of(spec, problem, {ours.unknowns, nearest.unknowns}, column_index))
-      curves.push_back(std::move(rod));
-
-    nlohmann::ordered_json column{
-        {"L", c.length_value},
-        {"start", {{"M3", start[0]}, {"P", start[1]}}},
-        {"cost_at_start_with_P_negated", problem.cost({start[0], -start[1]})},
-        {"paper", {{"cost_at_start", c.start_cost},
-                   {"end", {{"M3", std::stod(c.end_m3)}, {"P", std::stod(c.end_p)}}},
-                   {"evaluations", c.evaluations},
-                   {"seconds", c.seconds}}},
-        {"double", summary_json(problem, ours, start)},
-        {"mpfr256", mpfr_json},
-        {"paper_end", {{"residual_norm", printed_norm},
-                       {"nearest_root", {{"status", to_string(nearest.status)},
-                                         {"M3", nearest.unknowns[0]},
-                                         {"P", nearest.unknowns[1]},
-                                         {"residual_norm", nearest.residual_norm},
-                                         {"distance", nearest_distance}}}}},
-        {"shooting", {{"double", {{"status", to_string(shoot.status)},
-                                  {"unknowns", {{"M3", shoot.unknowns[0]}, {"P", shoot.unknowns[1]}}},
-                                  {"residual_norm", shoot.residual_norm},
-                                  {"difference", shoot_diff}}},
-                      {"mpfr256", {{"status", to_string(shoot_mpfr.status)},
-                                   {"unknowns", {{"M3", shoot_mpfr.unknowns[0]}, {"P", shoot_mpfr.unknowns[1]}}},
-                                   {"residual_norm", shoot_mpfr.residual_norm},
-                                   {"difference", shoot_mpfr_diff}}}}}};
-    columns.push_back(column);
-
-    row("L (cm)").push_back(c.length);
-    row("start (M3, P)").push_back(std::string("(") + c.start_m3 + ", " + c.start_p + ")");
-    row("f at start: paper").push_back(fmt(c.start_cost, "%.4g"));
-    row("f at start: ours").push_back(fmt(problem.cost(start), "%.4g"));
-    // The printed f at the starts of L = 20, 30 is ours at (M3, -P): a sign slip in the table.
-    row("f at (M3, -P): ours").push_back(fmt(problem.cost({start[0], -start[1]}), "%.4g"));
-    row("end (M3, P): paper").push_back(std::string("(") + c.end_m3 + ", " + c.end_p + ")");
-    row("end (M3, P): double").push_back("(" + fmt(ours.unknowns[0], "%.8f") + ", " + fmt(ours.unknowns[1], "%.8f") + ")");
-    row("f at end: double").push_back(fmt(to_double(ours.cost), "%.2e"));
-    row("status: double").push_back(to_string(ours.status));
-    row("evaluations: paper").push_back(std::to_string(c.evaluations));
-    row("evaluations: double").push_back(stage_evaluations(ours.stages));
-    row("seconds: paper").push_back(fmt(c.seconds, "%.1f"));
-    row("seconds: double").push_back(fmt(ours.seconds, "%.4f"));
-    row("M3: 256 bits").push_back(mpfr_m3);
-    row("P: 256 bits").push_back(mpfr_p);
-    row("|r|: 256 bits").push_back(mpfr_norm);
-    row("status: 256 bits").push_back(mpfr_status);
-    row("evaluations: 256 bits").push_back(mpfr_evals);
-    row("seconds: 256 bits").push_back(fmt(mpfr_seconds, "%.4f"));
-    row("|x256 - xdouble|").push_back(fmt(distance(mpfr_unknowns, ours.unknowns), "%.2e"));
-    row("|r| at paper's end").push_back(fmt(printed_norm, "%.3e"));
-    row("root nearest paper's end").push_back("(" + fmt(nearest.unknowns[0], "%.8f") + ", " +
-                                              fmt(nearest.unknowns[1], "%.8f") + ")");
-    row("  its distance, |r|").push_back(fmt(nearest_distance, "%.2e") + ", " + fmt(nearest.residual_norm, "%.1e"));
-    row("shooting: |dx| from double").push_back(fmt(shoot_diff, "%.2e") + " (" + to_string(shoot.status) + ")");
-    row("shooting: |dx| from 256 bits").push_back(fmt(shoot_mpfr_diff, "%.2e") + " (" + to_string(shoot_mpfr.status) + ")");
   }
 
-  // The figure: the two coordinate axes with the largest spread of all points.
-  const std::filesystem::path dir(options.out);
-  std::filesystem::create_directories(dir);
+ private:
+  std::vector<std::vector<std::string>> rows_;
+};
+
+void add_column_rows(TextTable& table, const PaperColumn& c, const BoundaryProblem<double>& problem,
+                     const ColumnSolves& r) {
+  const SolveSummary<double>& ours = r.ours;
+  table.row("L (cm)").push_back(c.length);
+  table.row("start (M3, P)").push_back(std::string("(") + c.start_m3 + ", " + c.start_p + ")");
+  table.row("f at start: paper").push_back(fmt(c.start_cost, "%.4g"));
+  table.row("f at start: ours").push_back(fmt(problem.cost(r.start), "%.4g"));
+  // The printed f at the starts of L = 20, 30 is ours at (M3, -P): a sign slip in the table.
+  table.row("f at (M3, -P): ours").push_back(fmt(problem.cost({r.start[0], -r.start[1]}), "%.4g"));
+  table.row("end (M3, P): paper").push_back(std::string("(") + c.end_m3 + ", " + c.end_p + ")");
+  table.row("end (M3, P): double").push_back("(" + fmt(ours.unknowns[0], "%.8f") + ", " + fmt(ours.unknowns[1], "%.8f") + ")");
+  table.row("f at end: double").push_back(fmt(to_double(ours.cost), "%.2e"));
+  table.row("status: double").push_back(to_string(ours.status));
+  table.row("evaluations: paper").push_back(std::to_string(c.evaluations));
+  table.row("evaluations: double").push_back(stage_evaluations(ours.stages));
+  table.row("seconds: paper").push_back(fmt(c.seconds, "%.1f"));
+  table.row("seconds: double").push_back(fmt(ours.seconds, "%.4f"));
+  table.row("M3: 256 bits").push_back(r.mpfr.m3);
+  table.row("P: 256 bits").push_back(r.mpfr.p);
+  table.row("|r|: 256 bits").push_back(r.mpfr.residual_norm);
+  table.row("status: 256 bits").push_back(r.mpfr.status);
+  table.row("evaluations: 256 bits").push_back(r.mpfr.evaluations);
+  table.row("seconds: 256 bits").push_back(fmt(r.mpfr.seconds, "%.4f"));
+  table.row("|x256 - xdouble|").push_back(fmt(distance(r.mpfr.unknowns, ours.unknowns), "%.2e"));
+  table.row("|r| at paper's end").push_back(fmt(r.printed_norm, "%.3e"));
+  table.row("root nearest paper's end").push_back("(" + fmt(r.nearest.unknowns[0], "%.8f") + ", " +
+                                                  fmt(r.nearest.unknowns[1], "%.8f") + ")");
+  table.row("  its distance, |r|").push_back(fmt(r.nearest_distance, "%.2e") + ", " + fmt(r.nearest.residual_norm, "%.1e"));
+  table.row("shooting: |dx| from double").push_back(fmt(r.shoot_diff, "%.2e") + " (" + to_string(r.shoot.status) + ")");
+  table.row("shooting: |dx| from 256 bits").push_back(fmt(r.shoot_mpfr_diff, "%.2e") + " (" +
+                                                      to_string(r.shoot_mpfr.status) + ")");
+}
+
+/// The coordinate axes (x 0, y 1, z 2) of the figure: the two with the largest spread of all points.
+std::pair<int, int> widest_axes(const std::vector<DrawnRod>& curves) {
   double mean[3] = {0, 0, 0}, var[3] = {0, 0, 0};
   std::size_t count = 0;
   for (const auto& c : curves)
@@ -288,7 +326,14 @@ int run_paper(const PaperCommandOptions& options) {
   int smallest = 0;
   for (int k = 1; k < 3; ++k)
     if (var[k] < var[smallest]) smallest = k;
-  const int ax = smallest == 0 ? 1 : 0, ay = smallest == 2 ? 1 : 2;
+  return {smallest == 0 ? 1 : 0, smallest == 2 ? 1 : 2};
+}
+
+/// Draws the equilibria into DIR/paper_rods.png (DIR created); returns its path.
+std::string draw_figure(const std::vector<DrawnRod>& curves, const std::string& out) {
+  const std::filesystem::path dir(out);
+  std::filesystem::create_directories(dir);
+  const auto [ax, ay] = widest_axes(curves);
   const char* names[3] = {"x", "y", "z"};
   std::vector<plot::Curve> plotted;
   // One colour per L (red, green, blue), one line style per equilibrium of that L.
@@ -313,24 +358,33 @@ int run_paper(const PaperCommandOptions& options) {
   plot_options.y_label = std::string(names[ay]) + " (cm)";
   const std::string png = (dir / "paper_rods.png").string();
   plot::plot_curves(plotted, plot_options, png);
+  return png;
+}
 
+int run_paper(const PaperCommandOptions& options) {
+  nlohmann::ordered_json columns = nlohmann::ordered_json::array();
+  TextTable table;
+  std::vector<DrawnRod> curves;
+  bool all_converged = true;
+  for (const PaperColumn& c : kTable1) {
+    const int column_index = static_cast<int>(&c - kTable1);
+    const ProblemSpec spec = paper_spec(c);
+    const BoundaryProblem<double> problem(spec);
+    const ColumnSolves r = solve_column(c, spec, problem);
+    all_converged = all_converged && r.ours.status == SolveStatus::Converged;
+    for (DrawnRod& rod : equilibria_of(spec, problem, {r.ours.unknowns, r.nearest.unknowns}, column_index))
+      curves.push_back(std::move(rod));
+    columns.push_back(column_json(c, problem, r));
+    add_column_rows(table, c, problem, r);
+  }
+  const std::string png = draw_figure(curves, options.out);
   if (options.json) {
     nlohmann::ordered_json result{{"status", all_converged ? "ok" : "not-converged"},
                                   {"columns", columns},
                                   {"figure", png}};
     std::cout << result.dump(2) << '\n';
   } else {
-    std::size_t label_width = 0;
-    std::vector<std::size_t> widths(4, 0);
-    for (const auto& r : rows)
-      for (std::size_t i = 0; i < r.size(); ++i) widths[i] = std::max(widths[i], r[i].size());
-    label_width = widths[0];
-    std::cout << "Shu & Weber Table 1 (human hair, clamped-loaded): the paper's printed values beside ours\n";
-    for (const auto& r : rows) {
-      std::string line = r[0] + std::string(label_width - r[0].size(), ' ');
-      for (std::size_t i = 1; i < r.size(); ++i) line += "  " + r[i] + std::string(widths[i] - r[i].size(), ' ');
-      std::cout << line << '\n';
-    }
+    table.print(std::cout);
     std::cout << "figure: " << png << '\n';
   }
   return all_converged ? int{kExitSuccess} : int{kExitNotConverged};
