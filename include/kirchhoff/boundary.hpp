@@ -2,7 +2,7 @@
 /// \file
 /// Boundary conditions as residual vectors over named unknowns (paper Sec. 3), one interface for
 /// every kind of problem.hpp. A BoundaryProblem<D> is built from a typed Problem<D> (or a
-/// ProblemSpec, converted by to_problem), validates it naming the field, and holds the data in the
+/// Problem<Decimal>, converted by to_problem), validates it naming the field, and holds the data in the
 /// working scalar D (scaled units: forces and moments divided by EI); residual<S>() evaluates in
 /// S = D or in ceres::Jet<D, N> for exact derivatives. Each kind's start, placement and residual
 /// is one model class (kinds/), selected from the problem's right end by the model table

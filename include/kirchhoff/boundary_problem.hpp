@@ -44,7 +44,7 @@ class BoundaryProblem {
   /// orthonormal pairs at the precision of D (frame_adjustment() says by how much).
   explicit BoundaryProblem(const Problem<D>& problem);
   /// A problem from a file: every number converted to D from its decimal text (to_problem).
-  explicit BoundaryProblem(const ProblemSpec& spec) : BoundaryProblem(to_problem<D>(spec)) {}
+  explicit BoundaryProblem(const Problem<Decimal>& spec) : BoundaryProblem(to_problem<D>(spec)) {}
 
   /// The problem as posed (units of the problem, frames as given).
   const Problem<D>& problem() const { return problem_; }
