@@ -13,58 +13,35 @@ target_link_libraries(kirchhoff_test_support PUBLIC kirchhoff::binary128 Ceres::
                       kirchhoff::arb kirchhoff::flint)
 target_compile_options(kirchhoff_test_support PRIVATE ${KIRCHHOFF_WARNINGS})
 
-# kirchhoff_add_test(NAME LABEL label SOURCES a.cpp ...): one GoogleTest binary, its tests
-# discovered and labelled (unit, slow, mpfr) so that `ctest -L unit` runs the quick ones.
-# With PROGRAM, the test also runs the program: KIRCHHOFF_PROGRAM (its path) and
-# KIRCHHOFF_EXAMPLES (examples/) are defined and the program is built first.
+# The test binaries by what they are, one folder and one ctest label each:
+#   unit/      one component, fast (each binary well under 10 s): `ctest -L unit`
+#   accuracy/  errors against independent references (Arb, 40-digit tables, MPFR at twice the bits)
+#   program/   the built `kirchhoff` program run on files (exit status, output files, signals)
+#   study/     random-problem and basin-grid studies, precision studies: minutes, `ctest -L study`
+# plus `mpfr` on the binaries whose subject is arbitrary precision, and the package and scene
+# tests below. probes/ holds measurements that print (built on request, never run by ctest).
+#
+# kirchhoff_add_test(NAME LABELS label... SOURCES a.cpp ... [PROGRAM] [EXAMPLES]): one GoogleTest
+# binary, its tests discovered and labelled. EXAMPLES defines KIRCHHOFF_EXAMPLES (examples/);
+# PROGRAM also KIRCHHOFF_PROGRAM (the program's path), and the program is built first.
 function(kirchhoff_add_test name)
-  cmake_parse_arguments(ARG "PROGRAM" "LABEL" "SOURCES" ${ARGN})
+  cmake_parse_arguments(ARG "PROGRAM;EXAMPLES" "" "LABELS;SOURCES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE kirchhoff_test_support GTest::gtest_main)
   target_compile_options(${name} PRIVATE ${KIRCHHOFF_WARNINGS})
-  gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 60)
+  if(ARG_PROGRAM OR ARG_EXAMPLES)
+    target_compile_definitions(${name} PRIVATE KIRCHHOFF_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
+  endif()
   if(ARG_PROGRAM)
-    target_compile_definitions(${name} PRIVATE KIRCHHOFF_PROGRAM="$<TARGET_FILE:kirchhoff_cli>"
-                               KIRCHHOFF_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
+    target_compile_definitions(${name} PRIVATE KIRCHHOFF_PROGRAM="$<TARGET_FILE:kirchhoff_cli>")
     add_dependencies(${name} kirchhoff_cli)
   endif()
 endfunction()
 
-kirchhoff_add_test(test_scalar LABEL unit SOURCES test_scalar.cpp)
-kirchhoff_add_test(test_elliptic LABEL unit SOURCES test_elliptic.cpp)
-kirchhoff_add_test(test_elliptic_mpfr LABEL mpfr SOURCES test_elliptic_mpfr.cpp)
-kirchhoff_add_test(test_ivp LABEL unit SOURCES test_ivp.cpp)
-kirchhoff_add_test(test_closed_form LABEL unit SOURCES test_closed_form.cpp)
-kirchhoff_add_test(test_solver LABEL unit SOURCES test_solver.cpp)
-kirchhoff_add_test(test_typed_problems LABEL unit SOURCES test_typed_problems.cpp)
-kirchhoff_add_test(test_accuracy LABEL mpfr SOURCES test_accuracy.cpp)
-kirchhoff_add_test(test_turning_points LABEL mpfr SOURCES test_turning_points.cpp)
-kirchhoff_add_test(test_separatrix LABEL mpfr SOURCES test_separatrix.cpp)
-kirchhoff_add_test(test_precision_threads LABEL mpfr SOURCES test_precision_threads.cpp)
-target_link_libraries(test_precision_threads PRIVATE Threads::Threads)
-kirchhoff_add_test(test_weak_force LABEL unit SOURCES test_weak_force.cpp)
-kirchhoff_add_test(test_reference_table LABEL unit SOURCES test_reference_table.cpp)
-kirchhoff_add_test(test_robustness LABEL unit SOURCES test_robustness.cpp)
-target_compile_definitions(test_reference_table PRIVATE KIRCHHOFF_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-if(TARGET kirchhoff_precision)
-  kirchhoff_add_test(test_precision_study LABEL mpfr SOURCES test_precision_study.cpp)
-  target_link_libraries(test_precision_study PRIVATE kirchhoff_precision)
-endif()
-if(TARGET kirchhoff_io)
-  kirchhoff_add_test(test_io LABEL unit PROGRAM SOURCES test_io.cpp)
-  target_link_libraries(test_io PRIVATE kirchhoff_io)
-endif()
-
-if(TARGET kirchhoff_ensembles)
-  kirchhoff_add_test(test_ensembles LABEL unit PROGRAM SOURCES test_ensembles.cpp)
-  target_link_libraries(test_ensembles PRIVATE kirchhoff_ensembles)
-  target_compile_definitions(test_ensembles PRIVATE
-                             $<$<BOOL:${KIRCHHOFF_HAVE_MPI}>:KIRCHHOFF_MPIEXEC="${MPIEXEC_EXECUTABLE}">)
-  kirchhoff_add_test(test_continuation LABEL mpfr PROGRAM SOURCES test_continuation.cpp)
-  target_link_libraries(test_continuation PRIVATE kirchhoff_ensembles)
-  kirchhoff_add_test(test_multiple_shooting LABEL unit PROGRAM SOURCES test_multiple_shooting.cpp)
-  target_link_libraries(test_multiple_shooting PRIVATE kirchhoff_ensembles kirchhoff_io)
-endif()
+add_subdirectory(unit)
+add_subdirectory(accuracy)
+add_subdirectory(study)
 
 # The package as users take it (tests/package/consumer.cmake, examples/consumer): a fresh install
 # into a prefix inside the build tree, then the consumer against it by find_package and by
@@ -81,7 +58,7 @@ foreach(mode install cmake pkgconfig subdirectory)
 endforeach()
 set_tests_properties(package_install PROPERTIES LABELS package FIXTURES_SETUP kirchhoff_package)
 set_tests_properties(package_cmake package_pkgconfig PROPERTIES LABELS package FIXTURES_REQUIRED kirchhoff_package)
-set_tests_properties(package_subdirectory PROPERTIES LABELS "package;slow" TIMEOUT 1200)
+set_tests_properties(package_subdirectory PROPERTIES LABELS package TIMEOUT 1200)
 add_test(NAME readme_example COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                                      -P ${CMAKE_CURRENT_SOURCE_DIR}/package/readme_example.cmake)
 set_tests_properties(readme_example PROPERTIES LABELS "package;unit")
@@ -89,15 +66,6 @@ set_tests_properties(readme_example PROPERTIES LABELS "package;unit")
 # The generator of tests/data/reference_states.txt (run by hand; see its header).
 add_executable(make_reference_states EXCLUDE_FROM_ALL data/make_reference_states.cpp)
 target_link_libraries(make_reference_states PRIVATE kirchhoff::kirchhoff)
-
-if(TARGET kirchhoff_ensembles)
-  kirchhoff_add_test(test_scene LABEL unit SOURCES test_scene.cpp)
-  target_link_libraries(test_scene PRIVATE kirchhoff_ensembles)
-  # The fuzzers' findings (tests/fuzz/regressions) replayed through their targets' bodies.
-  kirchhoff_add_test(test_fuzz_regressions LABEL unit SOURCES test_fuzz_regressions.cpp)
-  target_link_libraries(test_fuzz_regressions PRIVATE kirchhoff_fuzz_targets)
-  target_compile_definitions(test_fuzz_regressions PRIVATE KIRCHHOFF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-endif()
 
 # Scenes and pictures (tests/scene/check_scene.py): the CLI's files read by VTK's own reader
 # (python3-vtk9), a strict OBJ parser and a PNG decoder. Needs a python3 that imports vtk.
@@ -123,10 +91,4 @@ if(TARGET kirchhoff_cli)
   else()
     message(STATUS "kirchhoff: no python3 with vtk (python3-vtk9): the scene tests are not added")
   endif()
-endif()
-
-# Extremes of valid input and no false success (issue 10): the library and the program.
-if(TARGET kirchhoff_io)
-  kirchhoff_add_test(test_extremes LABEL unit PROGRAM SOURCES test_extremes.cpp)
-  target_link_libraries(test_extremes PRIVATE kirchhoff_io)
 endif()

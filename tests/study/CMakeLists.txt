@@ -1,0 +1,6 @@
+# Long studies: random problems of every kind, basin grids, precision ladders: `ctest -L study`.
+kirchhoff_add_test(test_robustness LABELS study SOURCES test_robustness.cpp)
+if(TARGET kirchhoff_precision)
+  kirchhoff_add_test(test_precision_study LABELS study mpfr SOURCES test_precision_study.cpp)
+  target_link_libraries(test_precision_study PRIVATE kirchhoff_precision)
+endif()

@@ -1,0 +1,33 @@
+# One component each, fast: `ctest -L unit`.
+kirchhoff_add_test(test_scalar LABELS unit SOURCES test_scalar.cpp)
+kirchhoff_add_test(test_ivp LABELS unit SOURCES test_ivp.cpp)
+kirchhoff_add_test(test_closed_form LABELS unit SOURCES test_closed_form.cpp)
+kirchhoff_add_test(test_solver LABELS unit SOURCES test_solver.cpp)
+kirchhoff_add_test(test_typed_problems LABELS unit SOURCES test_typed_problems.cpp)
+kirchhoff_add_test(test_weak_force LABELS unit SOURCES test_weak_force.cpp)
+kirchhoff_add_test(test_precision_threads LABELS unit mpfr SOURCES test_precision_threads.cpp)
+target_link_libraries(test_precision_threads PRIVATE Threads::Threads)
+
+if(TARGET kirchhoff_io)
+  kirchhoff_add_test(test_io LABELS unit PROGRAM SOURCES test_io.cpp)
+  target_link_libraries(test_io PRIVATE kirchhoff_io)
+  kirchhoff_add_test(test_extremes LABELS unit PROGRAM SOURCES test_extremes.cpp)
+  target_link_libraries(test_extremes PRIVATE kirchhoff_io)
+endif()
+
+if(TARGET kirchhoff_ensembles)
+  kirchhoff_add_test(test_ensembles LABELS unit PROGRAM SOURCES test_ensembles.cpp)
+  target_link_libraries(test_ensembles PRIVATE kirchhoff_ensembles)
+  target_compile_definitions(test_ensembles PRIVATE
+                             $<$<BOOL:${KIRCHHOFF_HAVE_MPI}>:KIRCHHOFF_MPIEXEC="${MPIEXEC_EXECUTABLE}">)
+  kirchhoff_add_test(test_continuation LABELS unit mpfr PROGRAM SOURCES test_continuation.cpp)
+  target_link_libraries(test_continuation PRIVATE kirchhoff_ensembles)
+  kirchhoff_add_test(test_multiple_shooting LABELS unit PROGRAM SOURCES test_multiple_shooting.cpp)
+  target_link_libraries(test_multiple_shooting PRIVATE kirchhoff_ensembles kirchhoff_io)
+  kirchhoff_add_test(test_scene LABELS unit SOURCES test_scene.cpp)
+  target_link_libraries(test_scene PRIVATE kirchhoff_ensembles)
+  # The fuzzers' findings (tests/fuzz/regressions) replayed through their targets' bodies.
+  kirchhoff_add_test(test_fuzz_regressions LABELS unit SOURCES test_fuzz_regressions.cpp)
+  target_link_libraries(test_fuzz_regressions PRIVATE kirchhoff_fuzz_targets)
+  target_compile_definitions(test_fuzz_regressions PRIVATE KIRCHHOFF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
