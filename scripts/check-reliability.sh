@@ -8,9 +8,10 @@
 #      __sanitizer_cov_trace_cmp on top);
 #   2. its ctest suite under the sanitizers, but the package tests (label `package`: they build a
 #      consumer project against the installed, here sanitized, library without the sanitizers) and
-#      the random-problem studies (Robustness.*, the multiple-shooting README comparison: hundreds
-#      of solves with ceres::Jet residuals each; even at -O2, where the instrumentation keeps Eigen's
-#      evaluators out of line, Robustness.* ran > 12 min of CPU each against 3 to 7 s at -O3);
+#      the random-problem studies (Robustness.*, and multiple shooting alone on the basin grids,
+#      MultipleShooting.BasinGridStarts*: hundreds of solves with ceres::Jet residuals each; even
+#      at -O2, where the instrumentation keeps Eigen's evaluators out of line, Robustness.* ran
+#      > 12 min of CPU each against 3 to 7 s at -O3);
 #      their stages are each run under the sanitizers by their own tests, and the studies
 #      themselves on a sample (the first 8 problems of each kind, KIRCHHOFF_ROBUSTNESS_SAMPLE: every
 #      stage runs on it, and every answer is re-checked by shooting);
@@ -48,7 +49,7 @@ echo "-- built ($(elapsed))"
 
 echo "== 2. the test suite under ASan + UBSan"
 mpi_tests='^(BasinProgram\.TwoMpiRanksGiveTheMapOfOne|scene_mpi)$'
-studies='^(Robustness\..*|MultipleShooting\.ReadmeComparisonWithCeresAloneOnTheBasinGrid)$'
+studies='^(Robustness\..*|MultipleShooting\.BasinGridStartsConvergeAboveFloorsAndEveryRootPassesShooting)$'
 ctest --test-dir build-san --output-on-failure -j"$jobs" -LE '^package$' -E "$mpi_tests|$studies"
 echo "-- the random-problem studies (Robustness.*) on the first 8 problems of each kind ($(elapsed))"
 sample_log=build-san/robustness_sample.log

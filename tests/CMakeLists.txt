@@ -22,11 +22,13 @@ target_compile_options(kirchhoff_test_support PRIVATE ${KIRCHHOFF_WARNINGS})
 # tests below. probes/ holds measurements that print (built on request, never run by ctest).
 #
 # kirchhoff_add_test(NAME LABELS label... SOURCES a.cpp ... [PROGRAM] [EXAMPLES]): one GoogleTest
-# binary, its tests discovered and labelled. EXAMPLES defines KIRCHHOFF_EXAMPLES (examples/);
-# PROGRAM also KIRCHHOFF_PROGRAM (the program's path), and the program is built first.
+# binary in build/tests/ whatever its folder, its tests discovered and labelled. EXAMPLES defines
+# KIRCHHOFF_EXAMPLES (examples/); PROGRAM also KIRCHHOFF_PROGRAM (the program's path), and the
+# program is built first.
 function(kirchhoff_add_test name)
   cmake_parse_arguments(ARG "PROGRAM;EXAMPLES" "" "LABELS;SOURCES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
   target_link_libraries(${name} PRIVATE kirchhoff_test_support GTest::gtest_main)
   target_compile_options(${name} PRIVATE ${KIRCHHOFF_WARNINGS})
   gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 60)
@@ -41,7 +43,9 @@ endfunction()
 
 add_subdirectory(unit)
 add_subdirectory(accuracy)
+add_subdirectory(program)
 add_subdirectory(study)
+add_subdirectory(probes)
 
 # The package as users take it (tests/package/consumer.cmake, examples/consumer): a fresh install
 # into a prefix inside the build tree, then the consumer against it by find_package and by
@@ -86,7 +90,7 @@ if(TARGET kirchhoff_cli)
       add_test(NAME scene_${mode}
                COMMAND ${KIRCHHOFF_VTK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scene/check_scene.py
                        --program $<TARGET_FILE:kirchhoff_cli> --source ${PROJECT_SOURCE_DIR} ${mode})
-      set_tests_properties(scene_${mode} PROPERTIES LABELS scene TIMEOUT 300)
+      set_tests_properties(scene_${mode} PROPERTIES LABELS scene TIMEOUT 300 SKIP_RETURN_CODE 77)
     endforeach()
   else()
     message(STATUS "kirchhoff: no python3 with vtk (python3-vtk9): the scene tests are not added")

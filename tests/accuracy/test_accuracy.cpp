@@ -1,4 +1,4 @@
-// Estimated digits (accuracy.hpp, issue 8 section 2) against the digits observed with an
+// Estimated digits (accuracy.hpp) against the digits observed with an
 // independent reference: the predicted digits of every output lie within 2 of the observed ones.
 //  - eval: closed-form states at 53 and 113 bits from 40-digit decimal inputs (near the separatrix,
 //    where double loses most digits of the frame, and a generic rod); observed against the
@@ -28,7 +28,7 @@ struct EvalCase {
 
 const EvalCase kEvalCases[] = {
     // The paper's P > 0 branch continued to L = 60: m1 = 2.7e-14; double keeps ~3 digits of the
-    // frame at s = 60 (README, "near the separatrix").
+    // frame at s = 60 (accuracy/test_separatrix.cpp).
     {"paper_L60",
      {"0.8", "0.1047394998239722518170546103428372151178", "-0.2618487495599306295426365258570930377945",
       "-0.2618487495599207805134568083979070811695", "0.3753854445790919465284357134588109081732", "0", "0", "0"},

@@ -251,7 +251,7 @@ TEST(EllipticReference, BoostAndGslAgreeInTheirGoodRange) {
   }
 }
 
-/// DESIGN.md's known defects: ours is accurate where GSL is not (GSL's error printed only).
+/// GSL's known defects: ours is accurate where GSL is not (GSL's error printed only).
 TEST(EllipticReference, AccurateWhereGslIsNot) {
   const int bits = 140;
   // gsl_sf_elljac_e at |m - 1| < 2 eps with u > K: m = 1 - 2^-53, K = 19.75; u = 30 has cn < 0.

@@ -277,8 +277,8 @@ INSTANTIATE_TEST_SUITE_P(NearSeparatrix, SeparatrixCaseTest, ::testing::ValuesIn
 
 /// The L = 60 case pinned: its roots are where the continuation put them, its conditioning is
 /// what the report states (z(60) ~ 3, alpha(60) ~ 10^13.5, 1 - z(60) ~ 10^14), and in double
-/// 1 - z2 carries the relative error of the conditioning (10^12.5 eps), not 10^20 eps (the
-/// expansion of the cubic about z0, before issue 11).
+/// 1 - z2 carries the relative error of the conditioning (10^12.5 eps), not 10^20 eps (what an
+/// expansion of the cubic about z0 would give).
 TEST(Separatrix, PaperL60RootsAndConditioning) {
   const SeparatrixCase& c = kCases[0];
   MpfrPrecisionGuard guard(512);

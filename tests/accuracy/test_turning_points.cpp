@@ -2,7 +2,7 @@
 // 113 (binary128), 256 and 1024 bits, against an independent reference: the Taylor integration
 // of d_i' = kappa x d_i, M' = F x d3, R' = d3 at twice the precision, started from the same
 // (exactly representable) parameters. A fixed-precision switch on the approach to a turning point
-// (the period of u / 2K or of phi / pi taken from its double rounding) once made the error
+// (the period of u / 2K or of phi / pi taken from its double rounding) would make the error
 // ~140 x |offset| between 1e-16 and the working epsilon before it; these tests see that.
 
 #include <gtest/gtest.h>
@@ -172,9 +172,8 @@ TEST(TurningPoints, Mpfr1024WithinTheConditioning) {
 
 /// The case of the report: a turning point (z2) at s* = 0.018036..., probed 1e-12 ... 1e-50 before
 /// and after it at 113 and 256 bits; every digit the precision holds is right: within 256 units of
-/// 2^-p (measured worst 132 at 113 bits, 167 at 256; the bound was 64 while Boost's decimal
-/// precision ran these at 114 and 257 bits, where the same code measures 110 and 94 units of their
-/// own 2^-p).
+/// 2^-p (measured worst 132 at 113 bits, 167 at 256; at 114 and 257 bits the same code measures
+/// 110 and 94 units of their own 2^-p).
 TEST(TurningPoints, TheReportedCase) {
   for (int bits : {113, 256}) {
     MpfrPrecisionGuard high(2 * bits);

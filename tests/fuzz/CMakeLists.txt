@@ -1,5 +1,5 @@
 # Fuzz targets (fuzz_targets.hpp). Their bodies are a library of their own, linked by the
-# GoogleTest replay of tests/fuzz/regressions (tests/test_fuzz_regressions.cpp, any compiler)
+# GoogleTest replay of tests/fuzz/regressions (tests/unit/test_fuzz_regressions.cpp, any compiler)
 # and, with -DKIRCHHOFF_FUZZ=ON (clang), by one libFuzzer program per target:
 #   build-san/tests/fuzz/fuzz_{reader,closed_form,solve} CORPUS_DIR -max_total_time=60
 # scripts/check-reliability.sh builds and runs them on the seeds of make_seeds.py.

@@ -1,8 +1,8 @@
 #pragma once
 // The bodies of the libFuzzer targets (tests/fuzz/fuzz_main.cpp) and of their replay in the
-// GoogleTest suite (tests/test_fuzz_regressions.cpp): each takes any bytes, lets the library
+// GoogleTest suite (tests/unit/test_fuzz_regressions.cpp): each takes any bytes, lets the library
 // refuse them cleanly (kirchhoff::InvalidInput, or a solve that says it did not converge) and
-// throws FuzzDefect for anything the contract forbids (docs: PROBLEM_FORMAT.md, errors.hpp):
+// throws FuzzDefect for anything the contract forbids (docs/problem-format.md, errors.hpp):
 //   reader       any text as a problem, closed-form or scene file: parsed and validated, or
 //                InvalidInput; no other exception;
 //   closed_form  the closed form on parameters from bytes (double, or MPFR at 24..88 bits):

@@ -11,7 +11,8 @@ MODE:
             bad input: exit 2 with one line naming the field
   resume    kill -9 part-way, --resume: the same rods.csv (apart from seconds), vtp and obj;
             SIGINT part-way: exit 1, every row written (not-run), --resume: the same rods.csv
-  mpi       mpirun -np 2: the same files as one process (skipped without mpirun)
+  mpi       mpirun -np 2: the same files as one process (without mpirun: exit 77, which ctest
+            reports as skipped, not passed)
   pictures  solve --png and paper's paper_rods.png decoded, with more than a few colours
 Standard library only, plus python3-vtk9 for the VTK reader.
 """
@@ -30,6 +31,7 @@ import time
 import zlib
 
 ARGS = None
+SKIPPED = 77  # the exit status of a mode that cannot run here (ctest's SKIP_RETURN_CODE)
 
 
 def fail(message):
@@ -382,8 +384,8 @@ def mode_resume(tmp):
 def mode_mpi(tmp):
     mpirun = shutil.which("mpirun")
     if mpirun is None:
-        print("SKIP: no mpirun")
-        return
+        print("SKIP: no mpirun on PATH: scenes under MPI are not checked")
+        sys.exit(SKIPPED)
     source = os.path.join(ARGS.source, "examples", "scenes", "patch_100.json")
     one, two = os.path.join(tmp, "one"), os.path.join(tmp, "two")
     run(["scene", source, "--out", one, "--threads", "1"], expect=0)

@@ -89,7 +89,7 @@ TEST(PrecisionLadder, Root1024AgreesWith2048AtL60) {
   ASSERT_EQ(report.rows.size(), 1u);
   EXPECT_TRUE(report.rows[0].solved);
   EXPECT_GE(report.rows[0].digits_correct, k950Bits);
-  EXPECT_NEAR(report.one_minus_m, 2.69e-14, 0.01e-14);  // tests/test_separatrix.cpp's paper_L60
+  EXPECT_NEAR(report.one_minus_m, 2.69e-14, 0.01e-14);  // accuracy/test_separatrix.cpp's paper_L60
 }
 
 /// The short ladder of CI: L = 10, 40, 80 on the paper's branch.

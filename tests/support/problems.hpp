@@ -1,7 +1,10 @@
 #pragma once
-// Problems shared by the solver suites.
+// Problems and solver options shared by the solver suites and probes.
 
+#include <cmath>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "kirchhoff/errors.hpp"
 #include "kirchhoff/problem.hpp"
@@ -38,5 +41,30 @@ inline std::string invalid_field(const SolveOptions& o) {
   }
   return "(no error)";
 }
+
+/// The Euclidean norm of a residual.
+inline double norm(const std::vector<double>& r) {
+  double sum = 0;
+  for (double v : r) sum += v * v;
+  return std::sqrt(sum);
+}
+
+/// Solver options with these stages and, for the multiple-shooting stage, `segments` segments.
+inline SolveOptions with_stages(std::vector<Stage> stages, int segments = 2) {
+  SolveOptions o;
+  o.stages = std::move(stages);
+  o.multiple_shooting.segments = segments;
+  return o;
+}
+
+/// A root (M3, P) of the paper's example at a length.
+struct PaperRoot {
+  const char* length;
+  double M3, P;
+};
+/// The paper's roots: at L = 10 (its Table 1), and on the P > 0 branch at L = 20 and 30.
+inline constexpr PaperRoot kPaperRoots[] = {{"10", -0.25833, -0.37407},
+                                            {"20", -0.2616596097803259, 0.37531578228722046},
+                                            {"30", -0.26185, 0.37539}};
 
 }  // namespace kirchhoff::test

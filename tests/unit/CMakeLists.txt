@@ -1,4 +1,4 @@
-# One component each, fast: `ctest -L unit`.
+# One component each, fast (each binary well under 10 s on an idle core): `ctest -L unit`.
 kirchhoff_add_test(test_scalar LABELS unit SOURCES test_scalar.cpp)
 kirchhoff_add_test(test_ivp LABELS unit SOURCES test_ivp.cpp)
 kirchhoff_add_test(test_closed_form LABELS unit SOURCES test_closed_form.cpp)
@@ -9,20 +9,18 @@ kirchhoff_add_test(test_precision_threads LABELS unit mpfr SOURCES test_precisio
 target_link_libraries(test_precision_threads PRIVATE Threads::Threads)
 
 if(TARGET kirchhoff_io)
-  kirchhoff_add_test(test_io LABELS unit PROGRAM SOURCES test_io.cpp)
+  kirchhoff_add_test(test_io LABELS unit SOURCES test_io.cpp)
   target_link_libraries(test_io PRIVATE kirchhoff_io)
-  kirchhoff_add_test(test_extremes LABELS unit PROGRAM SOURCES test_extremes.cpp)
+  kirchhoff_add_test(test_extremes LABELS unit SOURCES test_extremes.cpp)
   target_link_libraries(test_extremes PRIVATE kirchhoff_io)
 endif()
 
 if(TARGET kirchhoff_ensembles)
-  kirchhoff_add_test(test_ensembles LABELS unit PROGRAM SOURCES test_ensembles.cpp)
+  kirchhoff_add_test(test_ensembles LABELS unit SOURCES test_ensembles.cpp)
   target_link_libraries(test_ensembles PRIVATE kirchhoff_ensembles)
-  target_compile_definitions(test_ensembles PRIVATE
-                             $<$<BOOL:${KIRCHHOFF_HAVE_MPI}>:KIRCHHOFF_MPIEXEC="${MPIEXEC_EXECUTABLE}">)
-  kirchhoff_add_test(test_continuation LABELS unit mpfr PROGRAM SOURCES test_continuation.cpp)
+  kirchhoff_add_test(test_continuation LABELS unit mpfr SOURCES test_continuation.cpp)
   target_link_libraries(test_continuation PRIVATE kirchhoff_ensembles)
-  kirchhoff_add_test(test_multiple_shooting LABELS unit PROGRAM SOURCES test_multiple_shooting.cpp)
+  kirchhoff_add_test(test_multiple_shooting LABELS unit SOURCES test_multiple_shooting.cpp)
   target_link_libraries(test_multiple_shooting PRIVATE kirchhoff_ensembles kirchhoff_io)
   kirchhoff_add_test(test_scene LABELS unit SOURCES test_scene.cpp)
   target_link_libraries(test_scene PRIVATE kirchhoff_ensembles)

@@ -230,7 +230,8 @@ TEST(ClosedForm, QuadratureAndExactFormsAgree) {
   }
 }
 
-/// The hard cases of DESIGN.md against rk8pd: each is compared along the whole rod.
+/// Hard cases of the closed form (near the separatrix, turning points, poles, long rods) against
+/// rk8pd: each is compared along the whole rod.
 struct HardCase {
   const char* name;
   RodParameters<double> p;
@@ -460,7 +461,7 @@ TEST(ClosedForm, FuzzFindingsAreRefused) {
   };
   const RodParameters<double> paper{0.8, 0.1047394998, -0.2618487496, -0.2583, -0.374, 0, 0, 0};
   EXPECT_EQ(field_of(paper, 10), "finite");
-  // s = -2e29: u / 2K beyond 2^63 made lround's period count overflow (UB); beyond 2^52 periods
+  // s = -2e29: u / 2K beyond 2^63 would overflow lround's period count (UB); beyond 2^52 periods
   // no digit of the phase is left.
   EXPECT_EQ(field_of(paper, -1.9807070851711575e+29), "s");
   EXPECT_EQ(field_of(paper, 1e13), "finite");  // ~10^12 periods: still below K / eps
@@ -469,21 +470,21 @@ TEST(ClosedForm, FuzzFindingsAreRefused) {
     const std::string field = field_of(p, s);
     return field == "integrals" || field == "s";
   };
-  // Found before the integrals were brought near 1 by a power of two (test_extremes): these threw
-  // domain_error or runtime_error, or gave -inf. Now each is answered (a finite state; at s = 0
-  // the rod's own start, R = 0) or refused naming the field, never a NaN.
+  // Integrals far from 1 (the closed form brings them near 1 by a power of two, test_extremes),
+  // where domain_error, runtime_error or -inf could come out: each is answered (a finite state;
+  // at s = 0 the rod's own start, R = 0) or refused naming the field, never a NaN.
   const auto answered_or_refused = [&](const RodParameters<double>& p, double s) {
     const std::string field = field_of(p, s);
     if (field == "finite" && s == 0) return ClosedFormRod<double>(p).state(0).R.norm() == 0;
     return field == "finite" || field == "integrals" || field == "s";
   };
-  // F = 1.2e-307 (M = P = 0): m + m1 != 1 after underflow (EllipticModulus threw domain_error).
+  // F = 1.2e-307 (M = P = 0): m + m1 != 1 after underflow (EllipticModulus's domain_error).
   EXPECT_TRUE(answered_or_refused({0.8, 1.2371057213751297e-307, 0, 0, 0, 0, 0, 0}, 0));
-  // b = 4.9e-310: gamma' = (1/b - 1) M3 overflows (gamma was -inf).
+  // b = 4.9e-310: gamma' = (1/b - 1) M3 overflows (gamma would be -inf).
   EXPECT_TRUE(refused({4.9274961795422707e-310, 0.0468, -0.33, -0.1988, -0.9256, 0.9112, -1.556, -2.026}, 0.5));
-  // Mz = 1.2e29 with F = 0.13 (weak force): the Taylor series overflowed (runtime_error before).
+  // Mz = 1.2e29 with F = 0.13 (weak force): the Taylor series overflows (a runtime_error).
   EXPECT_TRUE(answered_or_refused({0.836, 0.1311, 1.2474440969905429e+29, 4.9e-304, 0, 0, 0, 0}, 0));
-  // Mz = -1.4e292: the roots overflowed (EllipticModulus threw domain_error).
+  // Mz = -1.4e292: the roots overflow (EllipticModulus's domain_error).
   EXPECT_TRUE(answered_or_refused({0.559, 0.924, -1.3686882761689551e+292, -486539264, 0, 0, 0, 0}, 0));
   // Weak force far along s: past kWeakForceSteps Taylor steps, refused instead of ~1e6 steps.
   // (F s 1000 < |M|: the weak-force regime; ~5 |M| s = 5e6 steps would be needed.)

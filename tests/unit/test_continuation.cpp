@@ -1,12 +1,7 @@
-// Pseudo-arclength continuation (ensembles/continuation.hpp) and `kirchhoff continue`: rows at
-// exactly the requested values, each row re-checked by the shooting baseline and by direct
-// solves; the paper's P > 0 branch from L = 20 to 100 at 256 bits stays on its branch (against
+// Pseudo-arclength continuation (ensembles/continuation.hpp): rows at exactly the requested
+// values, each row re-checked by the shooting baseline and by direct solves; the paper's P > 0 branch from L = 20 to 100 at 256 bits stays on its branch (against
 // the 320-bit root at L = 60 of test_separatrix); a fold is located and passed.
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
-
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -22,7 +17,6 @@
 #include "kirchhoff/errors.hpp"
 #include "kirchhoff/paper_example.hpp"
 #include "scalar_dispatch.hpp"
-#include "support/program.hpp"
 
 namespace kirchhoff::ensembles {
 namespace {
@@ -138,8 +132,8 @@ double polish_moves(const ProblemSpec& spec, const BranchPoint& row, int bits) {
   });
 }
 
-// The paper's P > 0 branch from L = 20 to L = 100 at 256 bits (issue 7: it must stay on its
-// branch where other roots lie 6e-4 apart). References: the root at L = 60 to 40 digits (ceres +
+// The paper's P > 0 branch from L = 20 to L = 100 at 256 bits: it must stay on its branch where
+// other roots lie 6e-4 apart. References: the root at L = 60 to 40 digits (ceres +
 // polish at 320 bits along natural continuation, test_separatrix); each requested row polished
 // again at 512 bits from its digits; the shooting baseline (rk8pd, double) while double can
 // still resolve the residual (L <= 60; the condition grows like exp(lambda L)).
@@ -213,8 +207,8 @@ TEST(Continuation, FoldOfThePapersBranchIsLocatedAndPassed) {
   for (std::size_t j = 0; j < 2; ++j) EXPECT_NEAR(at20[1]->unknowns_double[j], s.unknowns[j], 1e-9);
 }
 
-// The paper's root near (-0.2618, 0.3754) at L = 30, which no start of the basin grid reaches
-// (README, basins): from the L = 20 default start (-2, -2) down in L through the fold and back up
+// The paper's root near (-0.2618, 0.3754) at L = 30, which no start of the 15 x 15 basin grid
+// reaches (Basin.BranchesFindTheThirtyPositiveRootNoStartReaches): from the L = 20 default start (-2, -2) down in L through the fold and back up
 // the P > 0 branch, it is the row at L = 30; the same digits as the 256-bit branch above.
 TEST(Continuation, ThePositiveRootAtThirtyIsReachedThroughTheFoldFromTheDefaultStart) {
   const ProblemSpec spec = paper_example("20", "-2", "-2");
@@ -230,73 +224,3 @@ TEST(Continuation, ThePositiveRootAtThirtyIsReachedThroughTheFoldFromTheDefaultS
 
 }  // namespace
 }  // namespace kirchhoff::ensembles
-
-#ifdef KIRCHHOFF_PROGRAM
-namespace kirchhoff::ensembles {
-namespace {
-
-using test_program::read;
-
-int run_program(const std::string& arguments, const std::filesystem::path& folder) {
-  return test_program::run_in(KIRCHHOFF_PROGRAM, arguments, folder);
-}
-
-/// The tests' folder, as `folder.path`.
-struct Folder {
-  test_program::TemporaryFolder temporary{"kirchhoff-continue"};
-  const std::filesystem::path& path = temporary.path();
-};
-
-const std::string kPaper20 = std::string(KIRCHHOFF_EXAMPLES) + "/paper_L20.json";
-
-TEST(ContinueProgram, WritesTheBranchWithExactRowsAndExitsByWhetherItReachedTheEnd) {
-  Folder folder;
-  ASSERT_EQ(run_program("continue " + kPaper20 + " --param force_z --to -1 --at -1.5 --out out", folder.path), 0)
-      << read(folder.path / "stderr");
-  const std::string csv = read(folder.path / "out/branch.csv");
-  EXPECT_EQ(csv.substr(0, csv.find('\n')),
-            "step,point,param,status,residual_norm,M3,P,shooting_residual_norm,parameter_slope,evaluations,seconds");
-  EXPECT_NE(csv.find(",at,-1.5,converged,"), std::string::npos) << csv;
-  EXPECT_NE(csv.find(",end,-1,converged,"), std::string::npos) << csv;
-  EXPECT_GT(std::filesystem::file_size(folder.path / "out/branch.png"), 1000u);
-  // Down in L the start's branch folds back at L = 9.58 before reaching 1: exit 1, the rows kept.
-  EXPECT_EQ(run_program("continue " + kPaper20 + " --param length --to 1 --out short", folder.path), 1);
-  EXPECT_NE(read(folder.path / "short/branch.csv").find(",fold,"), std::string::npos);
-}
-
-// SIGINT part-way: the branch traced so far is written (atomically, whole rows), exit 1.
-TEST(ContinueProgram, InterruptedBySigintWritesTheBranchSoFar) {
-  Folder folder;
-  const std::string arguments = "continue " + std::string(KIRCHHOFF_EXAMPLES) +
-                                "/paper_L20_positive.json --param length --to 100 --precision 256 --max-step 0.0005 --out out";
-  const std::string command = "cd '" + folder.path.string() + "' && timeout --preserve-status -s INT 2 '" +
-                              KIRCHHOFF_PROGRAM + "' " + arguments + " >stdout 2>stderr";
-  const int raw = std::system(command.c_str());
-  ASSERT_TRUE(WIFEXITED(raw));
-  EXPECT_EQ(WEXITSTATUS(raw), 1) << read(folder.path / "stdout") << read(folder.path / "stderr");
-  EXPECT_NE(read(folder.path / "stdout").find("interrupted (SIGINT)"), std::string::npos) << read(folder.path / "stdout");
-  const std::string csv = read(folder.path / "out/branch.csv");
-  EXPECT_NE(csv.find("\n0,start,20,converged,"), std::string::npos) << csv.substr(0, 400);
-  EXPECT_EQ(csv.find(",end,"), std::string::npos);
-  EXPECT_EQ(csv.back(), '\n');
-}
-
-TEST(ContinueProgram, BadOptionsAreNamed) {
-  Folder folder;
-  const std::pair<const char*, const char*> cases[] = {
-      {"--param tension --to 3", "--param"},       {"--param length --to x", "--to"},
-      {"--param length --to 0", "--to"},           {"--param length --to 30 --at 25,y", "--at"},
-      {"--param length --to 20", "--to"},          {"--param length --to 30 --precision 7", "--precision"},
-      {"--param length --to 30 --max-step 2", "--max-step"}, {"--param length --to 30 --stages newton", "--stages"},
-  };
-  for (const auto& [arguments, option] : cases) {
-    EXPECT_EQ(run_program("continue " + kPaper20 + " " + arguments + " --out bad", folder.path), 2) << arguments;
-    const std::string error = read(folder.path / "stderr");
-    EXPECT_NE(error.find(option), std::string::npos) << arguments << ": " << error;
-    EXPECT_EQ(std::count(error.begin(), error.end(), '\n'), 1) << error;
-  }
-}
-
-}  // namespace
-}  // namespace kirchhoff::ensembles
-#endif

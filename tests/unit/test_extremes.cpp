@@ -1,13 +1,12 @@
-// Extremes of valid input (issue 10, part 3) and no false success (part 4). Every answer is checked
+// Extremes of valid input and no false success. Every answer is checked
 // by an independent reference: an rk8pd integration from a left-end state built here from the
 // Euler angles (not from the closed form), an analytic rod (straight, helix, planar separatrix),
 // the scale invariance of the equations, or a higher precision. Where no right answer can be
 // given, the refusal is asserted: InvalidInput naming the field, or a status other than
-// `converged` with the best residual reached. The CLI is run on the same files (exit code, JSON).
+// `converged` with the best residual reached. The program on the same files:
+// program/test_eval_solve_precision.cpp.
 
 #include <gtest/gtest.h>
-
-#include <sys/wait.h>
 
 #include <chrono>
 #include <cmath>
@@ -27,12 +26,16 @@
 #include "kirchhoff/closed_form.hpp"
 #include "kirchhoff/shooting.hpp"
 #include "kirchhoff/solver.hpp"
+#include "support/problem_files.hpp"
 #include "support/problems.hpp"
 
 namespace kirchhoff {
 namespace {
 
 using Params = RodParameters<double>;
+using test::hair_problem;
+using test::kTooFarPosition;
+using test::paper_with;
 
 /// The left-end state of the rod of p in XYZ from the Euler angles (z-y-z) and the integrals:
 /// M(0) = M3 d3 + d3 x d3'(0), d3' = P e_beta + alpha' sin(beta) e_alpha with
@@ -341,19 +344,6 @@ TEST(ExtremesClosedForm, HundredThousandBits) {
 // ---------------------------------------------------------------------------------------------
 // Boundary-value problems at the extremes (library)
 
-/// A physical hair rod (E = 3.89e10, nu = 0.25, r = 0.005: EI = 19.1), L = 10, clamped with
-/// d3 = (1, 0, 1) / sqrt 2, loaded at the right end by the force (0, 0, -f) and moment (0, m, 0).
-std::string hair_problem(double f, double m, double length = 10) {
-  char text[1024];
-  std::snprintf(text, sizeof text,
-                R"({"kind": "clamped-loaded", "rod": {"young_modulus": 3.89e10, "poisson_ratio": 0.25,
-                   "radius": 0.005, "length": %.17g},
-                   "left": {"position": [0, 0, 0], "d1": [0, 1, 0], "d2": [-0.70710678118654752, 0, 0.70710678118654752]},
-                   "right": {"force": [0, 0, %.17g], "moment": [0, %.17g, 0]}, "solver": {"tolerance": 1e-12}})",
-                length, -f, m);
-  return text;
-}
-
 /// |shooting residual| / the residual's scale max(1/L, |M|/EI, F L/EI) at the solution (rk8pd,
 /// rel. tolerance 1e-12, independent of the closed form).
 double relative_shooting_residual(const BoundaryProblem<double>& problem, const std::vector<double>& x) {
@@ -518,7 +508,7 @@ TEST(ExtremesNearPole, ClampedPositionResidualAtSmallBeta0WithinTheConditioning)
   }
 }
 
-/// The same problem solved in double at theta = 1e-6 and 1e-9 (refused before the fix) to the
+/// The same problem solved in double at theta = 1e-6 and 1e-9 to the
 /// residual's floor there, tolerance 100 eps / theta (measured floor: 1.4e-10 at 1e-6): the end
 /// position and frame within one tolerance of the 256-bit solve.
 TEST(ExtremesNearPole, ClampedLoadedSolvesWithTheForceWithinTheta) {
@@ -549,11 +539,7 @@ TEST(ExtremesNearPole, ClampedLoadedSolvesWithTheForceWithinTheta) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// No false success (part 4): unsolvable problems end not-converged with the best residual
-
-const char* const kTooFarPosition = R"({"kind": "clamped-position", "rod": {"length": 1, "twist_ratio": 0.8},
-  "left": {"position": [0, 0, 0], "d1": [1, 0, 0], "d2": [0, 1, 0]},
-  "right": {"position": [0.3, 0, 1.5]}, "tension": 0.5})";
+// No false success: unsolvable problems end not-converged with the best residual
 
 /// The right end 1.53 from the left of a rod of length 1: no root exists, |R(L) - R_R| >= 0.53.
 TEST(NoFalseSuccess, NoRootExists) {
@@ -561,13 +547,6 @@ TEST(NoFalseSuccess, NoRootExists) {
   EXPECT_EQ(summary.status, SolveStatus::NotConverged) << summary.message;
   EXPECT_GE(to_double(summary.residual_norm), std::hypot(0.3, 1.5) - 1 - 1e-12);
   EXPECT_TRUE(std::isfinite(to_double(summary.residual_norm)));
-}
-
-std::string paper_with(const std::string& solver) {
-  return R"({"kind": "clamped-loaded", "rod": {"length": 10, "young_modulus": 3.89e10, "poisson_ratio": 0.25,
-    "radius": 0.005}, "left": {"position": [0, 0, 0], "d1": [0, 0, 1], "d2": [1, 0, 0]},
-    "right": {"force": [0, 0, -2.0], "moment": [0, 0, 5.0]}, "start": {"M3": -2.0, "P": -2.0},
-    "solver": )" + solver + "}";
 }
 
 TEST(NoFalseSuccess, TooFewEvaluations) {
@@ -592,9 +571,9 @@ TEST(NoFalseSuccess, ToleranceBelowThePrecision) {
 }
 
 /// A start past the divergence bound (P = 1e9 against 1e8): the rod would span ~1e10 turns;
-/// it ends diverged (not converged) or failed with the reason, never converged. It once ran for
-/// minutes (the weak-force position Taylor-integrated with up to 1e6 steps per evaluation); now a
-/// rod needing more than kWeakForceSteps is refused at once.
+/// it ends diverged (not converged) or failed with the reason, never converged, and at once: a rod
+/// needing more than kWeakForceSteps Taylor steps for its weak-force position is refused up front
+/// (integrated, it would take up to 1e6 steps per evaluation, minutes).
 TEST(NoFalseSuccess, DivergingStart) {
   ProblemSpec spec = io::parse_problem_text(paper_with(R"({"stages": ["simplex", "ceres"]})"));
   spec.start = {{"M3", Decimal(0.0)}, {"P", Decimal(1e9)}};
@@ -604,85 +583,11 @@ TEST(NoFalseSuccess, DivergingStart) {
   std::printf("diverging start: %s: %s\n", to_string(summary.status).c_str(), summary.message.c_str());
 }
 
-// ---------------------------------------------------------------------------------------------
-// The program on the same inputs: exit status and the JSON status
-
-struct ProgramRun {
-  int status = -1;
-  nlohmann::json result;
-  std::string error;
-};
-
-class ExtremesProgram : public ::testing::Test {
- protected:
-  void SetUp() override {
-    directory_ = std::filesystem::temp_directory_path() / ("kirchhoff-test-extremes-" + std::to_string(::getpid()));
-    std::filesystem::create_directories(directory_);
-  }
-  void TearDown() override { std::filesystem::remove_all(directory_); }
-  ProgramRun run(const std::string& command, const std::string& text, const std::string& options = "") {
-    const auto file = directory_ / "problem.json", out = directory_ / "stdout", err = directory_ / "stderr";
-    std::ofstream(file) << text;
-    const std::string line = std::string("'") + KIRCHHOFF_PROGRAM + "' " + command + " '" + file.string() + "' --json " +
-                             options + " >'" + out.string() + "' 2>'" + err.string() + "'";
-    const int raw = std::system(line.c_str());
-    ProgramRun r;
-    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    std::ifstream o(out), e(err);
-    const std::string out_text((std::istreambuf_iterator<char>(o)), {});
-    r.error.assign(std::istreambuf_iterator<char>(e), {});
-    r.result = nlohmann::json::parse(out_text, nullptr, false);
-    return r;
-  }
-  void expect_not_converged(const std::string& text, const std::string& options = "") {
-    const ProgramRun r = run("solve", text, options);
-    EXPECT_EQ(r.status, 1) << text << r.error;
-    ASSERT_TRUE(r.result.is_object()) << r.error;
-    EXPECT_EQ(r.result["status"], "not-converged") << text;
-    ASSERT_TRUE(r.result["residual_norm"].is_number()) << text;
-    EXPECT_GT(r.result["residual_norm"].get<double>(), r.result.value("tolerance", 0.0)) << text;
-  }
-  std::filesystem::path directory_;
-};
-
-TEST_F(ExtremesProgram, UnsolvableProblemsExitOneNotConverged) {
-  expect_not_converged(kTooFarPosition);
-  expect_not_converged(paper_with(R"({"stages": ["simplex", "ceres"], "max_evaluations": 3})"));
-  expect_not_converged(paper_with(R"({"stages": ["simplex", "ceres", "polish"], "tolerance": 1e-30})"));
-  expect_not_converged(paper_with(R"({"stages": ["simplex", "ceres", "polish"], "tolerance": 1e-12})"), "--precision 24");
-}
-
-TEST_F(ExtremesProgram, ExtremeForcesSolveAndTooManyPeriodsIsRefused) {
-  for (double f : {1e-300, 1e300}) {
-    const ProgramRun r = run("solve", hair_problem(f, 0));
-    ASSERT_TRUE(r.result.is_object()) << f << r.error;
-    if (f < 1) {
-      EXPECT_EQ(r.status, 0) << f << r.error;
-      EXPECT_EQ(r.result["status"], "converged") << f;
-    } else {  // not solved: exit 1 and the reason, never converged
-      EXPECT_EQ(r.status, 1) << f << r.error;
-      EXPECT_NE(r.result["status"], "converged") << f;
-    }
-  }
-  const ProgramRun refused = run("eval", R"({"kind": "closed-form", "rod": {"length": 1, "twist_ratio": 0.8},
-    "integrals": {"F": 1e300, "Mz": 0.3, "M3": 0.2, "P": 0.5}, "initial": {"z0": 0.1, "alpha0": 0, "gamma0": 0},
-    "s": [0, 1]})");
-  EXPECT_EQ(refused.status, 2) << refused.error;
-  EXPECT_NE(refused.error.find("periods"), std::string::npos) << refused.error;
-}
-
-}  // namespace
-}  // namespace kirchhoff
-
-namespace kirchhoff {
-namespace {
-
-/// The reported hang (issue 10): a hair of the head scene (examples/scenes/make_scenes.py head,
-/// strand 5400) solved by ceres alone stalls in a local minimum (|r| = 0.12) in 1.5 ms; the digit
-/// estimate's Newton step from there, through a near-singular J, reached a rod coiled so often
-/// that its position at 85 bits (Taylor) ran for minutes. Now no estimate is made there
-/// (near_root false, nothing evaluated at the far point): the call returns at once; with the old
-/// code this test ran into the CTest timeout.
+/// A hair of the head scene (examples/scenes/make_scenes.py head, strand 5400) solved by ceres
+/// alone stalls in a local minimum (|r| = 0.12) in 1.5 ms. A digit estimate's Newton step from
+/// there, through a near-singular J, would reach a rod coiled so often that its position at 85
+/// bits (Taylor) runs for minutes: no estimate is made away from a root (near_root false,
+/// nothing evaluated at the far point), and the call returns at once.
 TEST(ReportedHang, DigitsOfAStalledSolveEvaluateNothingFarAway) {
   const ProblemSpec spec = io::parse_problem_text(R"({"kind": "clamped-loaded",
     "rod": {"young_modulus": 38900000000.0, "poisson_ratio": 0.25, "radius": 0.005, "length": 13.785223},

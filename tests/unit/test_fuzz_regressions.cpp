@@ -50,8 +50,8 @@ TEST(FuzzRegressions, Reader) {
   EXPECT_GE(replay(kirchhoff::fuzz::reader, fs::path(KIRCHHOFF_SOURCE_DIR) / "examples", ".json"), 5);
 }
 
-TEST(FuzzRegressions, ClosedForm) { replay(kirchhoff::fuzz::closed_form, kRegressions / "closed_form"); }
+TEST(FuzzRegressions, ClosedForm) { EXPECT_GE(replay(kirchhoff::fuzz::closed_form, kRegressions / "closed_form"), 1); }
 
-TEST(FuzzRegressions, Solve) { replay(kirchhoff::fuzz::solve, kRegressions / "solve"); }
+TEST(FuzzRegressions, Solve) { EXPECT_GE(replay(kirchhoff::fuzz::solve, kRegressions / "solve"), 1); }
 
 }  // namespace

@@ -1,8 +1,6 @@
 // Problem files in, results out: parsing, validation naming the field, every digit reaching
-// MPFR, round-trip printing, and the program's exit status and message on bad input.
+// MPFR, round-trip printing. The program on the same files: program/test_eval_solve_precision.cpp.
 #include <gtest/gtest.h>
-
-#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -18,49 +16,18 @@
 #include "io/solve_json.hpp"
 #include "kirchhoff/binary128.hpp"
 #include "kirchhoff/decimal.hpp"
+#include "support/problem_files.hpp"
 
 namespace kirchhoff {
 namespace {
 
 using nlohmann::json;
 
-const json kPaperProblem = json::parse(R"({
-  "kind": "clamped-loaded",
-  "rod":   { "length": 10.0, "young_modulus": 3.89e10, "poisson_ratio": 0.25, "radius": 0.005 },
-  "left":  { "position": [0, 0, 0], "d1": [0, 0, 1], "d2": [1, 0, 0] },
-  "right": { "force": [0, 0, -2.0], "moment": [0, 0, 5.0] },
-  "start": { "M3": -2.0, "P": -2.0 },
-  "solver": { "stages": ["simplex", "ceres"], "precision_bits": 53, "tolerance": 1e-14,
-              "max_evaluations": 5000 }
-})");
-
-const json kClosedForm = json::parse(R"({
-  "kind": "closed-form",
-  "rod": { "length": 10.0, "twist_ratio": 0.8 },
-  "integrals": { "F": 0.1047394998, "Mz": -0.2618487496, "M3": "-0.25833185360379495392210685859", "P": -0.374 },
-  "initial": { "z0": 0.0, "alpha0": 0.0, "gamma0": 0.0 },
-  "s": [0.0, 2.5, 5.0, 10.0]
-})");
-
-/// A half circle (L = pi, curvature 1 about e_y) whose right frame is off by 1e-13: d1 . d2 = -1e-13.
-const json kHalfCircleFrameOff1e13 = json::parse(R"({
-  "kind": "clamped-clamped",
-  "rod": { "length": 3.141592653589793, "twist_ratio": 0.8 },
-  "left":  { "position": [0, 0, 0], "d1": [1, 0, 0], "d2": [0, 1, 0] },
-  "right": { "position": [2, 0, 0], "d1": [-1, 0, 0], "d2": [1e-13, 1, 0] },
-  "start": { "force_x": 0.01, "force_y": 0, "force_z": 0.01, "moment_x": 0, "moment_y": 0.9, "moment_z": 0 },
-  "solver": { "stages": ["ceres", "polish"], "tolerance": 1e-12 }
-})");
-
-/// The document with the member at `pointer` replaced (or removed when `value` is discarded).
-json with(json document, const std::string& pointer, const json& value) {
-  if (value.is_discarded())
-    document[json::json_pointer(pointer).parent_pointer()].erase(json::json_pointer(pointer).back());
-  else
-    document[json::json_pointer(pointer)] = value;
-  return document;
-}
-const json kRemoved = json(json::value_t::discarded);
+using test::kClosedForm;
+using test::kHalfCircleFrameOff1e13;
+using test::kPaperProblem;
+using test::kRemoved;
+using test::with;
 
 /// The field an InvalidInput names, or "(no error)".
 template <class Parse>
@@ -417,155 +384,6 @@ TEST(SolveJson, StraightRodWithoutLoadIsReported) {
   EXPECT_NEAR(result["samples"]["position"][2][2].get<double>(), 2.0, 1e-15);
   EXPECT_NEAR(result["ends"]["right"]["position"][2].get<double>(), 3.0, 1e-15);
 }
-
-#ifdef KIRCHHOFF_PROGRAM
-/// The program run on files; exit status, standard output and the lines of standard error.
-struct ProgramRun {
-  int status = -1;
-  std::string out;
-  std::vector<std::string> error_lines;
-};
-
-class Program : public ::testing::Test {
- protected:
-  void SetUp() override {
-    directory_ = std::filesystem::temp_directory_path() /
-                 ("kirchhoff-test-io-" + std::to_string(::getpid()));
-    std::filesystem::create_directories(directory_);
-  }
-  void TearDown() override { std::filesystem::remove_all(directory_); }
-
-  std::string write(const std::string& name, const std::string& text) const {
-    const auto path = directory_ / name;
-    std::ofstream(path) << text;
-    return path.string();
-  }
-
-  ProgramRun run(const std::string& arguments) const {
-    const auto out = directory_ / "stdout", err = directory_ / "stderr";
-    const std::string command = std::string("'") + KIRCHHOFF_PROGRAM + "' " + arguments + " >'" + out.string() +
-                                "' 2>'" + err.string() + "'";
-    const int raw = std::system(command.c_str());
-    ProgramRun result;
-    result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    std::ifstream out_file(out);
-    result.out.assign(std::istreambuf_iterator<char>(out_file), {});
-    std::ifstream err_file(err);
-    for (std::string line; std::getline(err_file, line);)
-      if (!line.empty()) result.error_lines.push_back(line);
-    return result;
-  }
-
-  /// Exit status 2 and one line on standard error that contains `field`.
-  void expect_bad_input(const std::string& arguments, const std::string& field) const {
-    const ProgramRun result = run(arguments);
-    EXPECT_EQ(result.status, 2) << arguments;
-    ASSERT_EQ(result.error_lines.size(), 1u) << arguments;
-    EXPECT_NE(result.error_lines[0].find(field), std::string::npos) << result.error_lines[0];
-  }
-
-  std::filesystem::path directory_;
-};
-
-TEST_F(Program, BadInputExitsTwoWithOneLineNamingTheField) {
-  expect_bad_input("eval " + write("garbage.json", "{ not json"), "file");
-  expect_bad_input("eval " + write("binary.json", std::string("\x00\xff\n{", 4)), "file");
-  expect_bad_input("eval " + directory_.string() + "/missing.json", "file");
-  expect_bad_input("eval " + directory_.string(), "file");
-  expect_bad_input("eval " + write("length.json", with(kClosedForm, "/rod/length", -1).dump()), "rod.length");
-  expect_bad_input("eval " + write("F.json", with(kClosedForm, "/integrals/F", "nan").dump()), "integrals.F");
-  expect_bad_input("eval " + write("kind.json", with(kClosedForm, "/kind", "a\nb").dump()), "kind");
-  expect_bad_input("eval " + write("ok.json", kClosedForm.dump()) + " --precision 10", "--precision");
-  expect_bad_input("eval " + write("ok.json", kClosedForm.dump()) + " --precision abc", "--precision");
-  expect_bad_input("eval " + write("ok.json", kClosedForm.dump()) + " --frobnicate", "--frobnicate");
-  expect_bad_input("eval", "FILE");
-  expect_bad_input("", "subcommand");
-  expect_bad_input("solve " + write("d1.json", with(kPaperProblem, "/left/d1", {0, 0, 2}).dump()), "left.d1");
-}
-
-/// solve --digits raises the precision until the unknowns and the ends hold the digits asked for;
-/// the result says at which precision and carries estimated_digits for every unknown.
-TEST_F(Program, SolveDigitsRaisesThePrecision) {
-  const ProgramRun r = run("solve " + write("paper.json", kPaperProblem.dump()) + " --digits 40 --json");
-  EXPECT_EQ(r.status, 0);
-  const json document = json::parse(r.out);
-  EXPECT_GT(document["precision_bits"].get<int>(), 133);  // 40 digits need > 133 bits
-  for (const char* name : {"M3", "P"}) EXPECT_GE(document["estimated_digits"][name].get<double>(), 40) << name;
-  EXPECT_TRUE(document["warnings"].empty());
-  expect_bad_input("solve " + write("paper.json", kPaperProblem.dump()) + " --digits 0", "--digits");
-}
-
-TEST_F(Program, SolveReportsTheFrameAdjustmentAndRefusesAFrameOff1e11) {
-  const ProgramRun run_1e13 = run("solve " + write("frame13.json", kHalfCircleFrameOff1e13.dump()) + " --json");
-  EXPECT_EQ(run_1e13.status, 0);
-  const json document = json::parse(run_1e13.out);
-  EXPECT_NEAR(document["frame_adjustment"].get<double>(), 5e-14, 1e-22);
-  ASSERT_EQ(document["warnings"].size(), 1u);
-  EXPECT_NE(document["warnings"][0].get<std::string>().find("frames adjusted to the nearest rotation by 5e-14"),
-            std::string::npos);
-  expect_bad_input("solve " + write("frame11.json", with(kHalfCircleFrameOff1e13, "/right/d2", {1e-11, 1, 0}).dump()),
-                   "right.d2");
-}
-
-TEST_F(Program, EvalPrintsOneJsonDocument) {
-  const std::string file = write("ok.json", kClosedForm.dump());
-  for (const char* precision : {"53", "64", "113", "256"}) {
-    const ProgramRun result = run("eval " + file + " --json --precision " + precision);
-    ASSERT_EQ(result.status, 0) << precision;
-    const json document = json::parse(result.out);
-    EXPECT_EQ(document["status"], "ok");
-    EXPECT_EQ(document["precision_bits"], std::stoi(precision));
-    EXPECT_EQ(document["points"].size(), 4u);
-    EXPECT_EQ(document.contains("decimal"), std::string(precision) != "53");
-    EXPECT_EQ(result.out.find("NaN"), std::string::npos);
-    EXPECT_EQ(result.out.find("null"), std::string::npos);
-  }
-  EXPECT_EQ(run("eval " + file).status, 0);  // the table
-}
-
-/// `kirchhoff precision` (PROBLEM_FORMAT.md): precision.csv with the contract's columns first, a
-/// work-precision PNG, exit status 2 with the option named for bad options.
-TEST_F(Program, PrecisionCommandContract) {
-  const std::string problem = std::string(KIRCHHOFF_EXAMPLES) + "/paper_L10.json";
-  const std::string out = (directory_ / "study").string();
-  const ProgramRun result =
-      run("precision " + problem + " --bits 53,113,256 --repeats 1 --rk8pd-tolerances 1e-8 --taylor-bits 128 --out " + out);
-  ASSERT_EQ(result.status, 0) << result.out;
-  std::ifstream csv(out + "/precision.csv");
-  std::string header;
-  std::getline(csv, header);
-  EXPECT_EQ(header.rfind("bits,digits_correct,predicted_digits,residual_norm,seconds,evaluations", 0), 0u) << header;
-  std::vector<std::string> rows;
-  for (std::string line; std::getline(csv, line);) rows.push_back(line);
-  ASSERT_EQ(rows.size(), 3u);
-  EXPECT_EQ(rows[2].rfind("256,", 0), 0u);
-  // A PNG of some substance (three curves with markers, axes and a legend: tens of kB).
-  const auto png = std::filesystem::path(out) / "work_precision.png";
-  ASSERT_TRUE(std::filesystem::exists(png));
-  EXPECT_GT(std::filesystem::file_size(png), 10000u);
-  std::ifstream png_file(png, std::ios::binary);
-  char signature[8] = {};
-  png_file.read(signature, 8);
-  EXPECT_EQ(std::string(signature + 1, 3), "PNG");
-  for (const char* name : {"baselines.csv", "sensitivity.csv"}) EXPECT_TRUE(std::filesystem::exists(out + "/" + name));
-
-  const ProgramRun as_json = run("precision " + problem + " --bits 53 --no-baselines --repeats 1 --json --out " + out);
-  ASSERT_EQ(as_json.status, 0);
-  const json document = json::parse(as_json.out);
-  EXPECT_EQ(document["status"], "ok");
-  EXPECT_EQ(document["study"]["closed_form"].size(), 1u);
-
-  expect_bad_input("precision " + problem + " --bits 53,10 --out " + out, "--bits");
-  expect_bad_input("precision " + problem + " --bits 53,x --out " + out, "--bits");
-  expect_bad_input("precision " + problem + " --repeats 0 --out " + out, "--repeats");
-  expect_bad_input("precision " + problem + " --taylor-bits 7 --out " + out, "--taylor-bits");
-  expect_bad_input("precision " + problem + " --rk8pd-tolerances 2 --out " + out, "--rk8pd-tolerances");
-  expect_bad_input("precision " + problem + " --bits 53", "--out");
-  expect_bad_input("precision --out " + out, "FILE");
-  expect_bad_input("precision " + problem + " --out " + problem + "/sub", "--out");
-  expect_bad_input("precision " + directory_.string() + "/missing.json --out " + out, "file");
-}
-#endif
 
 }  // namespace
 }  // namespace kirchhoff

@@ -1,4 +1,4 @@
-// Precision as a property of the call (issue 6, section 2): the Mpfr working precision is per
+// Precision as a property of the call: the Mpfr working precision is per
 // thread and in bits, every new number and every result is at it, and solves and closed-form
 // evaluations at 128, 256 and 512 bits running at once in threads give the same bits as alone.
 
@@ -345,7 +345,7 @@ TEST(ConcurrentPrecisions, SolvesAt128_256_512BitsInThreadsMatchSoloRunsBitForBi
   EXPECT_EQ(mpfr_working_bits(), 80);
 }
 
-/// The paper's L = 10 root A (tests/test_turning_points.cpp) at the working precision.
+/// The paper's L = 10 root A (accuracy/test_turning_points.cpp) at the working precision.
 RodParameters<Mpfr> root_a() {
   const auto d = [](const char* text) { return to_scalar<Mpfr>(Decimal(text, std::stod(text))); };
   return {d("0.8"), d("0.10473949982397225181705461034283721511779349436904"),

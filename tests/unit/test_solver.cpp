@@ -66,7 +66,7 @@ TEST_P(PaperColumn, SolvesInDoubleAnd256BitsAndShootingAgrees) {
   ivp.rel_tol = 1e-12;
   const SolveSummary<double> shot = solve_by_shooting(problem, d.unknowns, options({Stage::Ceres}, 1e-12), ivp);
   ASSERT_EQ(shot.status, SolveStatus::Converged) << shot.BriefReport();
-  // The README's figure: the shooting baseline agrees to 1e-12 (kirchhoff paper prints ~3e-14).
+  // The shooting baseline agrees to 1e-12 (kirchhoff paper prints ~3e-14).
   for (int i = 0; i < 2; ++i) EXPECT_NEAR(d.unknowns[i], shot.unknowns[i], 1e-12);
 }
 
@@ -96,10 +96,10 @@ TEST(PaperExample, TwoDistinctRootsAtL10) {
   }
 }
 
-/// A start with P = beta'(0) = 0 starts the rod at a turning point: ceres alone used to stall
-/// there (the Jacobian in P was NaN or 0: the P = 0 row of the README's basin grid, 15 of 225
-/// starts at L = 10, `stalled` after 1 to 90 evaluations with P still 0). Every start of that row
-/// converges now, each to one of the three roots of the L = 10 map, re-checked by shooting.
+/// A start with P = beta'(0) = 0 starts the rod at a turning point, where the closed form's Jet
+/// derivative in P must stay finite and nonzero for ceres to move P off 0 (else the P = 0 row of
+/// the 15 x 15 basin grid at L = 10 stalls after 1 to 90 evaluations with P still 0). Every start
+/// of that row converges, each to one of the three roots of the L = 10 map, re-checked by shooting.
 TEST(PaperExample, CeresMovesOffAStartAtATurningPoint) {
   for (int i = 0; i < 15; ++i) {
     const double M3 = -2 + 4.0 * i / 14;
@@ -358,7 +358,7 @@ ProblemSpec rounded_left_frame(ProblemSpec spec) {
   return spec;
 }
 
-/// Issue 13: a clamped-clamped problem whose frames come from a double computation (written as
+/// A clamped-clamped problem whose frames come from a double computation (written as
 /// round-trip decimals, up to 17 digits) is solved to a residual near eps of the working
 /// precision, not stopped at ~1e-16 by frames that no rotation matches.
 TEST(Frames, FramesFromDoublesSolveToTheWorkingPrecision) {

@@ -1,4 +1,4 @@
-// Problems posed in code (issue 6, section 3): every kind from typed values only, no decimal text;
+// Problems posed in code: every kind from typed values only, no decimal text;
 // the library's validation names the field; the file path (ProblemSpec) gives the same problem.
 
 #include <gtest/gtest.h>
@@ -120,7 +120,7 @@ TEST(TypedProblems, ClampedClampedInMpfr) {
   for (int i = 0; i < 6; ++i) EXPECT_LT(to_double(abs(s.unknowns[i] - truth[i])), 1e-70) << left_load_names()[i];
 }
 
-/// The placed rod (issue 6, section 6): samples in the global frame and the problem's units agree
+/// The placed rod: samples in the global frame and the problem's units agree
 /// with an independent rk8pd integration from the left end, end with ends().second, and carry
 /// kappa = (M.d1, M.d2, M.d3 / b) / EI.
 TEST(TypedProblems, SamplesAgreeWithAnIndependentIntegration) {
