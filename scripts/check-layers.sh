@@ -33,7 +33,7 @@ layers = {"kirchhoff_lib": 0, "kirchhoff_binary128": 0,
           "kirchhoff_cli": 3}
 names = ["library", "formats", "drivers", "program", "tests, fuzz, benchmarks"]
 text = open(sys.argv[1]).read()
-label = dict(re.findall(r'"(node\d+)"\s*\[\s*label\s*=\s*"([^"]+)"', text))
+label = dict(re.findall(r'"(node\d+)"\s*\[\s*label\s*=\s*"([^"\\]+)', text))
 edges = re.findall(r'"(node\d+)"\s*->\s*"(node\d+)"', text)
 if "kirchhoff_lib" not in label.values():  # the graph was not read: nothing would be checked
     print("check-layers: no kirchhoff_lib in", sys.argv[1])

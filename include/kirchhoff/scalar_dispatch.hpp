@@ -10,7 +10,7 @@
 
 namespace kirchhoff {
 
-/// Calls body.template operator()<T>() with the scalar type of `bits`: 53 double, 64 long double,
+/// Calls `body.template operator()<T>()` with the scalar type of `bits`: 53 double, 64 long double,
 /// 113 Binary128, anything else Mpfr at that precision (set on the calling thread for the
 /// duration of the call).
 template <class Body>

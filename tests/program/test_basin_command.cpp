@@ -246,3 +246,6 @@ TEST(BasinProgram, TwoMpiRanksGiveTheMapOfOne) {
   EXPECT_EQ(starts_without_seconds(two / "starts.csv"), starts_without_seconds(one / "starts.csv"));
 }
 #endif
+
+}  // namespace
+}  // namespace kirchhoff

@@ -67,9 +67,15 @@ TEST(Basin, FifteenByFifteenGridFindsThePapersRootAtTenTwentyThirty) {
     ASSERT_NE(paper, nullptr) << row.file << ": the paper's root is not among the equilibria";
     std::printf("; the paper's root from %d starts, %d deflation finds, %d branch finds\n", paper->starts,
                 paper->deflation_finds, paper->branch_finds);
-    if (row.from_starts) EXPECT_GT(paper->starts, 0) << row.file;
-    if (row.by_deflation) EXPECT_GT(paper->deflation_finds, 0) << row.file;
-    if (row.on_branch) EXPECT_GT(paper->branch_finds, 0) << row.file;
+    if (row.from_starts) {
+      EXPECT_GT(paper->starts, 0) << row.file;
+    }
+    if (row.by_deflation) {
+      EXPECT_GT(paper->deflation_finds, 0) << row.file;
+    }
+    if (row.on_branch) {
+      EXPECT_GT(paper->branch_finds, 0) << row.file;
+    }
   }
 }
 
