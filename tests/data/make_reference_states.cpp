@@ -21,7 +21,7 @@ int main() {
   for (int set = 0; set < 24; ++set) {
     const double b = 0.5 + pos(g), F = 2 * pos(g) * pos(g), Mz = u(g), M3 = u(g), P = u(g), z0 = 0.95 * u(g),
                  alpha0 = 3 * u(g), gamma0 = 3 * u(g);
-    // The frame (alpha0, beta0, gamma0), z-y-z, and kappa(0) from eqn 2 (CLOSED_FORM_NOTES.md 9).
+    // The frame (alpha0, beta0, gamma0), z-y-z, and kappa(0) from eqn 2 (docs/closed-form.md, the frame).
     const Mpfr cz(z0), sz = sqrt((1 - cz) * (1 + cz)), ca = cos(Mpfr(alpha0)), sa = sin(Mpfr(alpha0)),
                cg = cos(Mpfr(gamma0)), sg = sin(Mpfr(gamma0));
     const Vec3<Mpfr> d1(ca * cz * cg - sa * sg, sa * cz * cg + ca * sg, -sz * cg);

@@ -241,11 +241,14 @@ void expect_seed_block(const SeedBlock& block) {
   EXPECT_GE(with_restarts, without);
 }
 
-TEST(Robustness, FourThousandProblemsSeeds1To5) { expect_seed_block({1, 798, 800, 760, 0}); }
-TEST(Robustness, FourThousandProblemsSeeds6To10) { expect_seed_block({6, 798, 800, 760, 0}); }
-TEST(Robustness, FourThousandProblemsSeeds11To15) { expect_seed_block({11, 798, 800, 760, 0}); }
-TEST(Robustness, FourThousandProblemsSeeds16To20) { expect_seed_block({16, 798, 800, 760, 0}); }
-TEST(Robustness, FourThousandProblemsSeeds21To25) { expect_seed_block({21, 798, 800, 760, 0}); }
+// The 4000-problem study, five blocks of 800: about 7 min a block at -O3 on one core, too long for
+// CI, so disabled there. Run it by hand with
+//   build/tests/study/test_robustness --gtest_also_run_disabled_tests --gtest_filter='*FourThousand*'
+TEST(Robustness, DISABLED_FourThousandProblemsSeeds1To5) { expect_seed_block({1, 798, 800, 760, 0}); }
+TEST(Robustness, DISABLED_FourThousandProblemsSeeds6To10) { expect_seed_block({6, 798, 800, 760, 0}); }
+TEST(Robustness, DISABLED_FourThousandProblemsSeeds11To15) { expect_seed_block({11, 798, 800, 760, 0}); }
+TEST(Robustness, DISABLED_FourThousandProblemsSeeds16To20) { expect_seed_block({16, 798, 800, 760, 0}); }
+TEST(Robustness, DISABLED_FourThousandProblemsSeeds21To25) { expect_seed_block({21, 798, 800, 760, 0}); }
 
 // The restarts stage: deterministic (the same starts, the same answer), a no-op at a root, and
 // its options checked by name.
